@@ -1,0 +1,136 @@
+// Plain, validated description of a case. Parsed from TOML by read_case();
+// nothing here allocates particles. Every field's unit and default is listed
+// in docs/case-file.md; keep the two in step.
+#pragma once
+
+#include <array>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "damsph/core/types.hpp"
+
+namespace damsph {
+
+// A configuration error: where it is and what is wrong. The CLI maps it to
+// exit code 2.
+class CaseError : public std::runtime_error {
+ public:
+  CaseError(std::string file, int line, std::string key, std::string what)
+      : std::runtime_error(format(file, line, key, what)),
+        file_(std::move(file)), line_(line), key_(std::move(key)) {}
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }
+  const std::string& key() const { return key_; }
+
+ private:
+  static std::string format(const std::string& file, int line, const std::string& key,
+                            const std::string& what) {
+    std::string s = file;
+    if (line > 0) s += ":" + std::to_string(line);
+    s += ": ";
+    if (!key.empty()) s += "'" + key + "': ";
+    return s + what;
+  }
+  std::string file_;
+  int line_;
+  std::string key_;
+};
+
+// Axis-aligned box; coordinates have `dimension` entries.
+struct Box {
+  std::array<Real, 3> lo{}, hi{};
+};
+
+struct TankConfig {
+  Box interior;  // the water-side faces of the walls, m
+  // open[axis][0] is the low side, [1] the high side: no wall there.
+  std::array<std::array<bool, 2>, 3> open{};
+};
+
+struct FluidBlock {
+  Box box;
+};
+
+enum class Lattice { Cartesian, Staggered };
+enum class IntegratorKind { PredictorCorrector };
+enum class KernelKind { Wendland };
+enum class ViscosityKind { Artificial };
+enum class BoundaryKind { Dynamic };
+
+struct ViscosityConfig {
+  ViscosityKind model = ViscosityKind::Artificial;
+  Real alpha = 0.1;  // artificial viscosity coefficient, -
+};
+
+struct PhysicsConfig {
+  Real rho0 = 1000;          // reference density, kg/m^3
+  Real gravity = 9.81;       // magnitude, m/s^2, acting along -z
+  Real gamma = 7;            // Tait exponent
+  Real c0 = 0;               // speed of sound, m/s (resolved)
+  Real c0_coefficient = 0;   // if > 0: c0 = coefficient * sqrt(g h_swl)
+  Real xsph_epsilon = 0.5;   // XSPH coefficient
+  KernelKind kernel = KernelKind::Wendland;
+  ViscosityConfig viscosity;
+};
+
+struct ParticlesConfig {
+  Real dx = 0;               // particle spacing, m
+  Lattice lattice = Lattice::Cartesian;
+  Real h_over_dx = 1.3;      // smoothing length coefficient
+};
+
+struct BoundaryConfig {
+  BoundaryKind model = BoundaryKind::Dynamic;
+  int layers = 2;            // staggered layers, dx/2 apart
+};
+
+struct TimeConfig {
+  Real end = 1;              // s
+  Real cfl = 0.2;
+  IntegratorKind integrator = IntegratorKind::PredictorCorrector;
+  long max_steps = 0;        // 0 = no limit
+};
+
+struct OutputConfig {
+  Real frame_interval = 0.05;   // s between VTU frames (0 = first and last only)
+  Real series_interval = 0.005; // s between time-series rows (0 = every step)
+  bool frames = true;
+};
+
+struct HealthConfig {
+  Real rho_min_ratio = 0.5;      // density below rho_min_ratio * rho0 is unstable
+  Real rho_max_ratio = 1.5;
+  Real max_lost_fraction = 0.01; // fluid fraction lost through closed walls before stopping
+};
+
+struct CaseConfig {
+  std::string file;      // where it was read from
+  std::string name;
+  std::string description;
+  int dimension = 2;
+  TankConfig tank;
+  std::vector<FluidBlock> fluid;
+  Real wet_bed_depth = 0;  // m above the tank floor, outside fluid blocks
+  ParticlesConfig particles;
+  BoundaryConfig boundary;
+  PhysicsConfig physics;
+  TimeConfig time;
+  OutputConfig output;
+  HealthConfig health;
+
+  // Derived values (filled by read_case).
+  Real h = 0;         // smoothing length, m
+  Real h_swl = 0;     // highest still-water level above the floor, m
+  Real tait_b = 0;    // Tait B = c0^2 rho0 / gamma, Pa
+};
+
+// Reads, overrides (key=value with dotted keys, as given to --set) and
+// validates a case. Throws CaseError with file, line and key.
+CaseConfig read_case(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// The case with every default filled in, as TOML (written to the run folder
+// and printed by `damsph check`).
+std::string resolved_case_toml(const CaseConfig& c);
+
+}  // namespace damsph

@@ -1,0 +1,485 @@
+// TOML case reader: overrides, schema checks with file/line/key in every
+// error, unknown-key detection, and derived quantities.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "damsph/case/case_config.hpp"
+
+namespace damsph {
+namespace {
+
+std::string source_file(const toml::node& n, const std::string& fallback) {
+  const auto& p = n.source().path;
+  return p ? std::string(*p) : fallback;
+}
+int source_line(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
+
+// One TOML table being read: remembers which keys were used so that the
+// rest can be reported as unknown.
+using OverrideMap = std::map<std::string, std::string>;  // key path -> "--set key=value"
+
+class Section {
+ public:
+  Section(const toml::table& t, std::string prefix, std::string file, std::shared_ptr<const OverrideMap> overrides)
+      : t_(t), prefix_(std::move(prefix)), file_(std::move(file)), overrides_(std::move(overrides)) {}
+
+  std::string key_path(const std::string& k) const { return prefix_.empty() ? k : prefix_ + "." + k; }
+
+  [[noreturn]] void fail(const std::string& k, const std::string& what) const {
+    // Values given on the command line are reported as such.
+    for (const auto& [path, spec] : *overrides_)
+      if (path == key_path(k) || key_path(k).rfind(path + ".", 0) == 0) throw CaseError(spec, 0, key_path(k), what);
+    if (const toml::node* n = t_.get(k)) throw CaseError(source_file(*n, file_), source_line(*n), key_path(k), what);
+    throw CaseError(source_file(t_, file_), source_line(t_), key_path(k), what);
+  }
+  [[noreturn]] void fail_section(const std::string& what) const {
+    throw CaseError(source_file(t_, file_), source_line(t_), prefix_, what);
+  }
+
+  const toml::node* node(const std::string& k) {
+    used_.insert(k);
+    return t_.get(k);
+  }
+  bool has(const std::string& k) const { return t_.contains(k); }
+
+  Real real(const std::string& k, std::optional<Real> def, Real lo, Real hi, bool lo_open = false) {
+    const toml::node* n = node(k);
+    if (!n) {
+      if (!def) fail(k, "required key is missing");
+      return *def;
+    }
+    Real v;
+    if (auto f = n->as_floating_point()) v = f->get();
+    else if (auto i = n->as_integer()) v = static_cast<Real>(i->get());
+    else fail(k, fmt::format("expected a number, got {}", type_name(*n)));
+    check_range(k, v, lo, hi, lo_open);
+    return v;
+  }
+
+  long integer(const std::string& k, long def, long lo, long hi) {
+    const toml::node* n = node(k);
+    if (!n) return def;
+    auto i = n->as_integer();
+    if (!i) fail(k, fmt::format("expected an integer, got {}", type_name(*n)));
+    const long v = static_cast<long>(i->get());
+    if (v < lo || v > hi) fail(k, fmt::format("value {} is out of range [{}, {}]", v, lo, hi));
+    return v;
+  }
+
+  bool boolean(const std::string& k, bool def) {
+    const toml::node* n = node(k);
+    if (!n) return def;
+    auto b = n->as_boolean();
+    if (!b) fail(k, fmt::format("expected true or false, got {}", type_name(*n)));
+    return b->get();
+  }
+
+  std::string string(const std::string& k, std::optional<std::string> def) {
+    const toml::node* n = node(k);
+    if (!n) {
+      if (!def) fail(k, "required key is missing");
+      return *def;
+    }
+    auto s = n->as_string();
+    if (!s) fail(k, fmt::format("expected a string, got {}", type_name(*n)));
+    return s->get();
+  }
+
+  template <class E>
+  E choice(const std::string& k, E def, const std::vector<std::pair<std::string, E>>& options) {
+    if (!has(k)) {
+      node(k);
+      return def;
+    }
+    const std::string s = string(k, std::nullopt);
+    for (const auto& [name, e] : options)
+      if (name == s) return e;
+    std::string list;
+    for (const auto& o : options) list += (list.empty() ? "\"" : ", \"") + o.first + "\"";
+    fail(k, fmt::format("unknown choice \"{}\"; expected one of {}", s, list));
+  }
+
+  std::array<Real, 3> vec(const std::string& k, int dim) {
+    const toml::node* n = node(k);
+    if (!n) fail(k, "required key is missing");
+    auto a = n->as_array();
+    if (!a) fail(k, fmt::format("expected an array of {} numbers, got {}", dim, type_name(*n)));
+    if (static_cast<int>(a->size()) != dim)
+      fail(k, fmt::format("expected {} numbers (the case is {}D), got {}", dim, dim, a->size()));
+    std::array<Real, 3> v{};
+    for (int d = 0; d < dim; ++d) {
+      const toml::node& e = *a->get(static_cast<std::size_t>(d));
+      if (auto f = e.as_floating_point()) v[static_cast<std::size_t>(d)] = f->get();
+      else if (auto i = e.as_integer()) v[static_cast<std::size_t>(d)] = static_cast<Real>(i->get());
+      else fail(k, fmt::format("entry {} is {}, expected a number", d, type_name(e)));
+      if (!std::isfinite(v[static_cast<std::size_t>(d)])) fail(k, "entries must be finite");
+    }
+    return v;
+  }
+
+  std::optional<Section> sub(const std::string& k) {
+    const toml::node* n = node(k);
+    if (!n) return std::nullopt;
+    auto t = n->as_table();
+    if (!t) fail(k, fmt::format("expected a table, got {}", type_name(*n)));
+    return Section(*t, key_path(k), file_, overrides_);
+  }
+
+  // Reports a key outside `allowed` before anything else is checked, so a
+  // misspelt section is named as such rather than as a missing one.
+  void allow_only(const std::set<std::string>& allowed) const {
+    for (const auto& [k, n] : t_)
+      if (!allowed.count(std::string(k.str())))
+        throw CaseError(source_file(n, file_), static_cast<int>(k.source().begin.line), key_path(std::string(k.str())),
+                        "unknown key (see docs/case-file.md for the keys of this section)");
+  }
+
+  // Every key not read is a mistake (usually a typo): report the first.
+  void finish() const {
+    for (const auto& [k, n] : t_) {
+      const std::string key(k.str());
+      if (!used_.count(key)) {
+        throw CaseError(source_file(n, file_), static_cast<int>(k.source().begin.line), key_path(key),
+                        "unknown key (see docs/case-file.md for the keys of this section)");
+      }
+    }
+  }
+
+  const toml::table& table() const { return t_; }
+  const std::string& file() const { return file_; }
+
+  static std::string type_name(const toml::node& n) {
+    switch (n.type()) {
+      case toml::node_type::string: return "a string";
+      case toml::node_type::integer: return "an integer";
+      case toml::node_type::floating_point: return "a float";
+      case toml::node_type::boolean: return "a boolean";
+      case toml::node_type::array: return "an array";
+      case toml::node_type::table: return "a table";
+      default: return "a date/time";
+    }
+  }
+
+ private:
+  void check_range(const std::string& k, Real v, Real lo, Real hi, bool lo_open) {
+    if (!std::isfinite(v)) fail(k, "value must be finite");
+    if (v < lo || v > hi || (lo_open && v == lo))
+      fail(k, fmt::format("value {} is out of range {}{}, {}]", v, lo_open ? "(" : "[", lo, hi));
+  }
+
+  const toml::table& t_;
+  std::string prefix_;
+  std::string file_;
+  std::shared_ptr<const OverrideMap> overrides_;
+  std::set<std::string> used_;
+};
+
+// "a.b[2].c" -> {"a", "b", "[2]", "c"}
+std::vector<std::string> split_key(const std::string& key) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (std::size_t i = 0; i < key.size(); ++i) {
+    const char ch = key[i];
+    if (ch == '.') {
+      if (!cur.empty()) parts.push_back(cur);
+      cur.clear();
+    } else if (ch == '[') {
+      if (!cur.empty()) parts.push_back(cur);
+      cur = "[";
+    } else if (ch == ']') {
+      parts.push_back(cur + "]");
+      cur.clear();
+    } else {
+      cur += ch;
+    }
+  }
+  if (!cur.empty()) parts.push_back(cur);
+  return parts;
+}
+
+void apply_override(toml::table& root, const std::string& spec) {
+  const auto eq = spec.find('=');
+  const std::string where = "--set " + spec;
+  if (eq == std::string::npos || eq == 0)
+    throw CaseError("--set", 0, spec, "expected key=value, e.g. particles.dx=0.005");
+  std::string key = spec.substr(0, eq);
+  std::string value = spec.substr(eq + 1);
+  key.erase(key.find_last_not_of(" \t") + 1);
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value, where);
+  } catch (const toml::parse_error&) {
+    // Bare words are taken as strings, so --set physics.kernel=wendland works.
+    try {
+      parsed = toml::parse("v = \"" + value + "\"", where);
+    } catch (const toml::parse_error& e) {
+      throw CaseError("--set", 0, key, fmt::format("cannot parse value '{}'", value));
+    }
+  }
+  const auto parts = split_key(key);
+  if (parts.empty()) throw CaseError("--set", 0, key, "empty key");
+  toml::node* cur = &root;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    const std::string& p = parts[i];
+    if (p.front() == '[') {
+      auto* arr = cur->as_array();
+      const auto idx = static_cast<std::size_t>(std::stoul(p.substr(1, p.size() - 2)));
+      if (!arr || idx >= arr->size())
+        throw CaseError("--set", 0, key, fmt::format("no element {} to override", p));
+      cur = arr->get(idx);
+    } else {
+      auto* tbl = cur->as_table();
+      if (!tbl) throw CaseError("--set", 0, key, fmt::format("'{}' is not a table", p));
+      if (!tbl->contains(p)) tbl->insert(p, toml::table{});
+      cur = tbl->get(p);
+    }
+  }
+  auto* tbl = cur->as_table();
+  const std::string& last = parts.back();
+  if (!tbl || last.front() == '[') throw CaseError("--set", 0, key, "the key must end in a table entry");
+  tbl->insert_or_assign(last, *parsed.get("v"));
+}
+
+}  // namespace
+
+CaseConfig read_case(const std::string& path, const std::vector<std::string>& overrides) {
+  {
+    std::ifstream probe(path);
+    if (!probe) throw CaseError(path, 0, "", "cannot open the case file");
+  }
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw CaseError(path, static_cast<int>(e.source().begin.line), "",
+                    fmt::format("TOML syntax error: {}", e.description()));
+  }
+  auto override_map = std::make_shared<OverrideMap>();
+  for (const auto& o : overrides) {
+    apply_override(root, o);
+    std::string key = o.substr(0, o.find('='));
+    key.erase(key.find_last_not_of(" \t") + 1);
+    (*override_map)[key] = "--set " + o;
+  }
+
+  CaseConfig c;
+  c.file = path;
+  Section top(root, "", path, override_map);
+  top.allow_only({"case", "tank", "fluid", "wet_bed", "particles", "boundary", "physics", "time", "output", "health"});
+
+  auto cs = top.sub("case");
+  if (!cs) top.fail("case", "required section [case] is missing");
+  c.name = cs->string("name", std::nullopt);
+  if (c.name.empty() || c.name.find_first_of("/\\") != std::string::npos)
+    cs->fail("name", "must be a non-empty name without slashes");
+  c.description = cs->string("description", std::string());
+  c.dimension = static_cast<int>(cs->integer("dimension", 0, 2, 3));
+  if (c.dimension == 0) cs->fail("dimension", "required key is missing (2 or 3)");
+  cs->finish();
+  const int dim = c.dimension;
+  const int vz = dim - 1;
+
+  auto ts = top.sub("tank");
+  if (!ts) top.fail("tank", "required section [tank] is missing");
+  c.tank.interior.lo = ts->vec("min", dim);
+  c.tank.interior.hi = ts->vec("max", dim);
+  for (int d = 0; d < dim; ++d)
+    if (c.tank.interior.hi[d] <= c.tank.interior.lo[d]) ts->fail("max", "every entry must exceed tank.min");
+  {
+    const std::vector<std::string> axes = dim == 2 ? std::vector<std::string>{"x", "z"}
+                                                   : std::vector<std::string>{"x", "y", "z"};
+    c.tank.open[static_cast<std::size_t>(vz)][1] = true;  // default: open top
+    if (const toml::node* n = ts->node("open")) {
+      c.tank.open = {};
+      auto a = n->as_array();
+      if (!a) ts->fail("open", "expected an array of sides such as [\"z+\", \"x+\"]");
+      for (const auto& e : *a) {
+        auto s = e.as_string();
+        bool ok = false;
+        if (s && s->get().size() == 2) {
+          for (int d = 0; d < dim; ++d)
+            if (s->get()[0] == axes[static_cast<std::size_t>(d)][0] && (s->get()[1] == '-' || s->get()[1] == '+')) {
+              c.tank.open[static_cast<std::size_t>(d)][s->get()[1] == '+' ? 1 : 0] = true;
+              ok = true;
+            }
+        }
+        if (!ok)
+          ts->fail("open", fmt::format("unknown side {}; sides are {}- and {}+ for each axis ({})",
+                                       e.is_string() ? "\"" + std::string(e.as_string()->get()) + "\"" : "entry",
+                                       "axis", "axis", dim == 2 ? "x, z" : "x, y, z"));
+      }
+    }
+  }
+  ts->finish();
+  const Box& tank = c.tank.interior;
+
+  if (const toml::node* n = top.node("fluid")) {
+    auto arr = n->as_array();
+    if (!arr || !arr->is_array_of_tables())
+      top.fail("fluid", "expected one or more [[fluid]] blocks");
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      Section fs(*arr->get(i)->as_table(), fmt::format("fluid[{}]", i), path, override_map);
+      FluidBlock b;
+      b.box.lo = fs.vec("min", dim);
+      b.box.hi = fs.vec("max", dim);
+      for (int d = 0; d < dim; ++d) {
+        if (b.box.hi[d] <= b.box.lo[d]) fs.fail("max", "every entry must exceed min");
+        const Real tol = 1e-9 * (tank.hi[d] - tank.lo[d]);
+        if (b.box.lo[d] < tank.lo[d] - tol) fs.fail("min", "fluid block lies outside the tank");
+        if (b.box.hi[d] > tank.hi[d] + tol) fs.fail("max", "fluid block lies outside the tank");
+      }
+      fs.finish();
+      c.fluid.push_back(b);
+    }
+  }
+
+  if (auto ws = top.sub("wet_bed")) {
+    c.wet_bed_depth = ws->real("depth", 0.0, 0, tank.hi[vz] - tank.lo[vz]);
+    ws->finish();
+  }
+  if (c.fluid.empty() && c.wet_bed_depth <= 0)
+    top.fail_section("the case has no water: add a [[fluid]] block or a [wet_bed] depth");
+
+  auto ps = top.sub("particles");
+  if (!ps) top.fail("particles", "required section [particles] is missing");
+  Real min_extent = 1e300;
+  for (int d = 0; d < dim; ++d) min_extent = std::min(min_extent, tank.hi[d] - tank.lo[d]);
+  c.particles.dx = ps->real("dx", std::nullopt, 0, min_extent / 4, true);
+  c.particles.lattice = ps->choice<Lattice>("lattice", Lattice::Cartesian,
+                                            {{"cartesian", Lattice::Cartesian}, {"staggered", Lattice::Staggered}});
+  c.particles.h_over_dx = ps->real("h_over_dx", 1.3, 0.5, 3.0);
+  ps->finish();
+  {
+    double count = 1;
+    for (int d = 0; d < dim; ++d) count *= (tank.hi[d] - tank.lo[d]) / c.particles.dx + 4;
+    if (count > 2e9) ps->fail("dx", fmt::format("spacing too fine: up to {:.3g} particles in the tank", count));
+  }
+
+  if (auto bs = top.sub("boundary")) {
+    c.boundary.model = bs->choice<BoundaryKind>("model", BoundaryKind::Dynamic, {{"dynamic", BoundaryKind::Dynamic}});
+    c.boundary.layers = static_cast<int>(bs->integer("layers", 2, 1, 8));
+    bs->finish();
+  }
+
+  if (auto phs = top.sub("physics")) {
+    auto& ph = c.physics;
+    ph.rho0 = phs->real("rho0", 1000.0, 0, 1e5, true);
+    ph.gravity = phs->real("gravity", 9.81, 0, 1000);
+    ph.gamma = phs->real("gamma", 7.0, 1, 20, true);
+    if (phs->has("c0") && phs->has("c0_coefficient"))
+      phs->fail("c0_coefficient", "give either c0 (m/s) or c0_coefficient, not both");
+    ph.c0 = phs->real("c0", 0.0, 0, 1e5);
+    ph.c0_coefficient = phs->real("c0_coefficient", 0.0, 0, 1000);
+    ph.xsph_epsilon = phs->real("xsph", 0.5, 0, 1);
+    ph.kernel = phs->choice<KernelKind>("kernel", KernelKind::Wendland, {{"wendland", KernelKind::Wendland}});
+    if (phs->has("viscosity")) {
+      auto vs = phs->sub("viscosity");
+      ph.viscosity.model = vs->choice<ViscosityKind>("model", ViscosityKind::Artificial,
+                                                     {{"artificial", ViscosityKind::Artificial}});
+      ph.viscosity.alpha = vs->real("alpha", 0.1, 0, 10);
+      vs->finish();
+    }
+    phs->finish();
+  }
+  if (c.physics.c0 == 0 && c.physics.c0_coefficient == 0) c.physics.c0_coefficient = 10;
+
+  if (auto tms = top.sub("time")) {
+    c.time.end = tms->real("end", 1.0, 0, 1e6, true);
+    c.time.cfl = tms->real("cfl", 0.2, 0, 1, true);
+    c.time.integrator = tms->choice<IntegratorKind>(
+        "integrator", IntegratorKind::PredictorCorrector, {{"predictor_corrector", IntegratorKind::PredictorCorrector}});
+    c.time.max_steps = tms->integer("max_steps", 0, 0, 1L << 40);
+    tms->finish();
+  }
+
+  if (auto os = top.sub("output")) {
+    c.output.frame_interval = os->real("frame_interval", 0.05, 0, 1e6);
+    c.output.series_interval = os->real("series_interval", 0.005, 0, 1e6);
+    c.output.frames = os->boolean("frames", true);
+    os->finish();
+  }
+
+  if (auto hs = top.sub("health")) {
+    c.health.rho_min_ratio = hs->real("rho_min_ratio", 0.5, 0, 1, true);
+    c.health.rho_max_ratio = hs->real("rho_max_ratio", 1.5, 1, 100, true);
+    c.health.max_lost_fraction = hs->real("max_lost_fraction", 0.01, 0, 1);
+    hs->finish();
+  }
+  top.finish();
+
+  // Derived quantities.
+  c.h = c.particles.h_over_dx * c.particles.dx;
+  c.h_swl = c.wet_bed_depth;
+  for (const auto& b : c.fluid) c.h_swl = std::max(c.h_swl, b.box.hi[vz] - tank.lo[vz]);
+  if (c.physics.c0_coefficient > 0) {
+    if (c.physics.gravity <= 0)
+      throw CaseError(path, 0, "physics.c0_coefficient", "needs gravity > 0; give c0 in m/s instead");
+    c.physics.c0 = c.physics.c0_coefficient * std::sqrt(c.physics.gravity * c.h_swl);
+  }
+  if (c.physics.c0 <= 0) throw CaseError(path, 0, "physics.c0", "speed of sound must be positive");
+  c.tait_b = c.physics.c0 * c.physics.c0 * c.physics.rho0 / c.physics.gamma;
+  return c;
+}
+
+namespace {
+std::string vec_str(const std::array<Real, 3>& v, int dim) {
+  std::string s = "[";
+  for (int d = 0; d < dim; ++d) s += fmt::format("{}{}", d ? ", " : "", v[static_cast<std::size_t>(d)]);
+  return s + "]";
+}
+std::string quoted(const std::string& s) {
+  std::ostringstream o;
+  o << toml::value<std::string>(s);
+  return o.str();
+}
+}  // namespace
+
+std::string resolved_case_toml(const CaseConfig& c) {
+  const int dim = c.dimension;
+  std::string s;
+  s += "# Resolved case: every key with its value in force (defaults included).\n";
+  s += fmt::format("# Derived: h = {} m, c0 = {} m/s, Tait B = {} Pa, h_swl = {} m\n\n", c.h, c.physics.c0,
+                   c.tait_b, c.h_swl);
+  s += fmt::format("[case]\nname = {}\ndescription = {}\ndimension = {}\n\n", quoted(c.name),
+                   quoted(c.description), dim);
+  s += fmt::format("[tank]\nmin = {}  # m\nmax = {}  # m\nopen = [", vec_str(c.tank.interior.lo, dim),
+                   vec_str(c.tank.interior.hi, dim));
+  const char* axes3 = "xyz";
+  bool first = true;
+  for (int d = 0; d < dim; ++d)
+    for (int side = 0; side < 2; ++side)
+      if (c.tank.open[static_cast<std::size_t>(d)][static_cast<std::size_t>(side)]) {
+        const char ax = dim == 2 && d == 1 ? 'z' : axes3[d];
+        s += fmt::format("{}\"{}{}\"", first ? "" : ", ", ax, side ? '+' : '-');
+        first = false;
+      }
+  s += "]\n\n";
+  for (const auto& b : c.fluid)
+    s += fmt::format("[[fluid]]\nmin = {}  # m\nmax = {}  # m\n\n", vec_str(b.box.lo, dim), vec_str(b.box.hi, dim));
+  s += fmt::format("[wet_bed]\ndepth = {}  # m\n\n", c.wet_bed_depth);
+  s += fmt::format("[particles]\ndx = {}  # m\nlattice = \"{}\"\nh_over_dx = {}\n\n", c.particles.dx,
+                   c.particles.lattice == Lattice::Cartesian ? "cartesian" : "staggered", c.particles.h_over_dx);
+  s += fmt::format("[boundary]\nmodel = \"dynamic\"\nlayers = {}\n\n", c.boundary.layers);
+  s += fmt::format(
+      "[physics]\nrho0 = {}  # kg/m^3\ngravity = {}  # m/s^2\ngamma = {}\nc0 = {}  # m/s\nxsph = {}\n"
+      "kernel = \"wendland\"\nviscosity = {{ model = \"artificial\", alpha = {} }}\n\n",
+      c.physics.rho0, c.physics.gravity, c.physics.gamma, c.physics.c0, c.physics.xsph_epsilon,
+      c.physics.viscosity.alpha);
+  s += fmt::format("[time]\nend = {}  # s\ncfl = {}\nintegrator = \"predictor_corrector\"\nmax_steps = {}\n\n",
+                   c.time.end, c.time.cfl, c.time.max_steps);
+  s += fmt::format("[output]\nframe_interval = {}  # s\nseries_interval = {}  # s\nframes = {}\n\n",
+                   c.output.frame_interval, c.output.series_interval, c.output.frames);
+  s += fmt::format("[health]\nrho_min_ratio = {}\nrho_max_ratio = {}\nmax_lost_fraction = {}\n", c.health.rho_min_ratio,
+                   c.health.rho_max_ratio, c.health.max_lost_fraction);
+  return s;
+}
+
+}  // namespace damsph

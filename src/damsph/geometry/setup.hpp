@@ -1,0 +1,44 @@
+// Case setup: deterministic builders that turn a CaseConfig into particles.
+//   fill_lattice       fluid particles in a box (Cartesian or staggered)
+//   tank_walls         dynamic boundary layers around the tank interior
+//   build_particles    the whole initial state, with hydrostatic density
+//   particle_domain    the box outside which particles are removed
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "damsph/case/case_config.hpp"
+#include "damsph/core/particles.hpp"
+
+namespace damsph {
+
+// Calls emit(x) for each lattice node inside `box`. Every particle stands
+// for a volume dx^Dim on both lattices: the staggered lattice (2D centred
+// square, 3D body-centred cubic) has cubic cells of side dx * 2^(1/Dim) with
+// two nodes each, so its nearest-neighbour distance is dx in 2D.
+template <int Dim>
+void fill_lattice(const Box& box, Real dx, Lattice lattice, const std::function<void(const Vec<Dim>&)>& emit);
+
+// Boundary particles of the tank. Layer k (k = 0 .. layers-1) lies at depth
+// (k+1) dx/2 outside the interior face; even layers sit on the fluid's
+// lattice (offsets (i+1/2) dx), odd layers on the lattice shifted by dx/2,
+// which staggers neighbouring layers and closes the corners. Open sides
+// get no wall.
+template <int Dim>
+std::vector<Vec<Dim>> tank_walls(const TankConfig& tank, Real dx, int layers);
+
+// Height of the still-water surface above the horizontal position of x (the
+// highest fluid block or the wet bed over it), or -inf where there is none.
+template <int Dim>
+Real surface_height(const CaseConfig& c, const Vec<Dim>& x);
+
+template <int Dim>
+void build_particles(const CaseConfig& c, Particles<Dim>& P);
+
+// Particles beyond this box are removed: closed walls get the boundary
+// thickness plus one spacing, open sides half the tank's extent plus 2h.
+template <int Dim>
+Box particle_domain(const CaseConfig& c);
+
+}  // namespace damsph

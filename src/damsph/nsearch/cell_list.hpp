@@ -1,0 +1,140 @@
+// Cell-linked list on a uniform grid whose cells are one kernel support wide.
+//
+// build() bins the particles with a stable counting sort and returns the
+// permutation that orders them by cell; the caller applies it to every field
+// (FieldRegistry::apply_permutation). Queries then assume that sorted order,
+// so each row of three neighbouring cells is one contiguous index range.
+// Physics sees only for_each_neighbor(); BruteForceNeighbors has the same
+// interface for tests and debugging.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "damsph/core/types.hpp"
+
+namespace damsph {
+
+template <int Dim>
+using PositionsView = std::array<std::span<const Real>, Dim>;
+
+template <int Dim>
+class CellList {
+ public:
+  // The grid covers [lo, hi]; positions outside are clamped into the edge
+  // cells (still correct, only slower). radius is the interaction radius.
+  CellList(const Vec<Dim>& lo, const Vec<Dim>& hi, Real radius) : lo_(lo), radius_(radius) {
+    inv_cell_ = 1 / radius;
+    std::size_t total = 1;
+    for (int d = 0; d < Dim; ++d) {
+      n_[d] = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil((hi[d] - lo[d]) * inv_cell_)));
+      stride_[d] = static_cast<std::int64_t>(total);
+      total *= static_cast<std::size_t>(n_[d]);
+    }
+    cell_start_.assign(total + 1, 0);
+  }
+
+  Real radius() const { return radius_; }
+  std::size_t cell_count() const { return cell_start_.size() - 1; }
+
+  std::int64_t cell_coord(Real x, int d) const {
+    const auto c = static_cast<std::int64_t>(std::floor((x - lo_[d]) * inv_cell_));
+    return std::clamp<std::int64_t>(c, 0, n_[d] - 1);
+  }
+
+  std::size_t cell_of(const PositionsView<Dim>& x, std::size_t i) const {
+    std::int64_t c = 0;
+    for (int d = 0; d < Dim; ++d) c += cell_coord(x[d][i], d) * stride_[d];
+    return static_cast<std::size_t>(c);
+  }
+
+  // Bins the particles; `perm` receives new-to-old indices (sorted[i] = old[perm[i]]).
+  void build(const PositionsView<Dim>& x, std::vector<std::uint32_t>& perm) {
+    const std::size_t n = x[0].size();
+    std::fill(cell_start_.begin(), cell_start_.end(), 0);
+    for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of(x, i) + 1];
+    for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+    perm.resize(n);
+    fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) perm[fill_[cell_of(x, i)]++] = static_cast<std::uint32_t>(i);
+  }
+
+  // Calls f(j, dx, r2) for every particle j != i with |x_i - x_j|^2 < radius^2,
+  // dx = x_i - x_j. Order is fixed by the sorted layout, so sums are
+  // reproducible for any thread count.
+  template <class F>
+  void for_each_neighbor(const PositionsView<Dim>& x, std::size_t i, F&& f) const {
+    Vec<Dim> xi;
+    std::array<std::int64_t, Dim> ci;
+    for (int d = 0; d < Dim; ++d) {
+      xi[d] = x[d][i];
+      ci[d] = cell_coord(xi[d], d);
+    }
+    const Real r2max = radius_ * radius_;
+    const std::int64_t x_lo = std::max<std::int64_t>(ci[0] - 1, 0);
+    const std::int64_t x_hi = std::min<std::int64_t>(ci[0] + 1, n_[0] - 1);
+    auto row = [&](std::int64_t row_offset) {
+      const auto b = cell_start_[static_cast<std::size_t>(row_offset + x_lo)];
+      const auto e = cell_start_[static_cast<std::size_t>(row_offset + x_hi + 1)];
+      for (std::uint32_t j = b; j < e; ++j) {
+        if (j == i) continue;
+        Vec<Dim> dx;
+        Real r2 = 0;
+        for (int d = 0; d < Dim; ++d) {
+          dx[d] = xi[d] - x[d][j];
+          r2 += dx[d] * dx[d];
+        }
+        if (r2 < r2max) f(static_cast<std::size_t>(j), dx, r2);
+      }
+    };
+    const std::int64_t y_lo = std::max<std::int64_t>(ci[1] - 1, 0);
+    const std::int64_t y_hi = std::min<std::int64_t>(ci[1] + 1, n_[1] - 1);
+    if constexpr (Dim == 2) {
+      for (std::int64_t cy = y_lo; cy <= y_hi; ++cy) row(cy * stride_[1]);
+    } else {
+      const std::int64_t z_lo = std::max<std::int64_t>(ci[2] - 1, 0);
+      const std::int64_t z_hi = std::min<std::int64_t>(ci[2] + 1, n_[2] - 1);
+      for (std::int64_t cz = z_lo; cz <= z_hi; ++cz)
+        for (std::int64_t cy = y_lo; cy <= y_hi; ++cy) row(cz * stride_[2] + cy * stride_[1]);
+    }
+  }
+
+  std::size_t bytes() const {
+    return (cell_start_.capacity() + fill_.capacity()) * sizeof(std::uint32_t);
+  }
+
+ private:
+  Vec<Dim> lo_;
+  Real radius_, inv_cell_;
+  std::array<std::int64_t, Dim> n_{}, stride_{};
+  std::vector<std::uint32_t> cell_start_;
+  std::vector<std::uint32_t> fill_;
+};
+
+// O(N^2) twin of CellList with the same query, for tests and debugging.
+template <int Dim>
+class BruteForceNeighbors {
+ public:
+  explicit BruteForceNeighbors(Real radius) : radius_(radius) {}
+  template <class F>
+  void for_each_neighbor(const PositionsView<Dim>& x, std::size_t i, F&& f) const {
+    const Real r2max = radius_ * radius_;
+    for (std::size_t j = 0; j < x[0].size(); ++j) {
+      if (j == i) continue;
+      Vec<Dim> dx;
+      Real r2 = 0;
+      for (int d = 0; d < Dim; ++d) {
+        dx[d] = x[d][i] - x[d][j];
+        r2 += dx[d] * dx[d];
+      }
+      if (r2 < r2max) f(j, dx, r2);
+    }
+  }
+
+ private:
+  Real radius_;
+};
+
+}  // namespace damsph

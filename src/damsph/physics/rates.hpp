@@ -1,0 +1,175 @@
+// The pair loop: every rate of weakly-compressible SPH in one neighbour pass.
+//
+// Written once as a template over (kernel, viscosity, neighbour search). It is
+// a gather: each particle sums over its own neighbours in the fixed order of
+// the neighbour search, so results are bit-identical for any thread count.
+//
+// Terms (Monaghan 1992; Monaghan 1994, J. Comput. Phys. 110, 399):
+//   continuity  drho_a/dt = sum_b m_b v_ab . grad_a W_ab
+//   momentum    dv_a/dt   = -sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2) grad_a W_ab + visc + g
+//   XSPH        dx_a/dt   = v_a + eps sum_b (m_b / rhobar_ab) v_ba W_ab   (fluid b only)
+// Dynamic boundary particles (Dalrymple & Knio 2001; Crespo et al. 2007)
+// take part in continuity and push fluid through their pressure, but do not
+// move: their own acceleration is zero.
+//
+// Also returns the two time-step limits of Monaghan & Kos (1999):
+//   dt_f = min_a sqrt(h / |f_a|),  dt_cv = min_a h / (c_a + max_b |h v_ab.r_ab / (r_ab^2 + eta^2)|).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "damsph/core/particles.hpp"
+#include "damsph/physics/eos.hpp"
+#include "damsph/physics/pair.hpp"
+
+namespace damsph {
+
+struct RateLimits {
+  Real dt_force = std::numeric_limits<Real>::infinity();  // s
+  Real dt_cv = std::numeric_limits<Real>::infinity();     // s
+};
+
+struct RateParams {
+  Real gravity = 9.81;   // m/s^2 along -z
+  Real xsph_eps = 0.5;
+  Real h = 0;            // m
+};
+
+template <int Dim, class Kernel, class Viscosity, class Neighbors>
+RateLimits compute_rates(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel, const Viscosity& visc,
+                         const TaitEos& eos, const RateParams& prm) {
+  const std::size_t n = P.size();
+  const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
+
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) P.p[i] = eos.pressure(P.rho[i]);
+
+  PositionsView<Dim> X;
+  for (int d = 0; d < Dim; ++d) X[d] = P.x[d];
+  const Real m = P.mass;
+  const Real h = prm.h;
+  const Real eta2 = 0.01 * h * h;
+  const bool use_xsph = prm.xsph_eps > 0;
+  Real dtf = std::numeric_limits<Real>::infinity();
+  Real dtcv = std::numeric_limits<Real>::infinity();
+
+#pragma omp parallel for schedule(static) reduction(min : dtf, dtcv)
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool fluid_a = P.kind[i] == fluid;
+    const Vec<Dim> va = P.vel(i);
+    const Real rho_a = P.rho[i];
+    const Real pa = P.p[i] / (rho_a * rho_a);
+    const Real c_a = eos.sound_speed(rho_a);
+    Vec<Dim> acc{};
+    Vec<Dim> xs{};
+    Real drho = 0;
+    Real visc_max = 0;
+
+    nb.for_each_neighbor(X, i, [&](std::size_t j, const Vec<Dim>& dx, Real r2) {
+      const bool fluid_b = P.kind[j] == fluid;
+      if (!fluid_a && !fluid_b) return;  // static walls exchange nothing
+      PairContext<Dim> c;
+      c.dx = dx;
+      c.r2 = r2;
+      const Real r = std::sqrt(r2);
+      c.grad_f = kernel.grad_factor(r);
+      c.vdotr = 0;
+      for (int d = 0; d < Dim; ++d) {
+        c.vab[d] = va[d] - P.v[d][j];
+        c.vdotr += c.vab[d] * dx[d];
+      }
+      drho += m * c.vdotr * c.grad_f;
+      if (!fluid_a) return;
+
+      const Real rho_b = P.rho[j];
+      c.rho_a = rho_a;
+      c.rho_b = rho_b;
+      c.c_a = c_a;
+      c.c_b = eos.sound_speed(rho_b);
+      c.mass_b = m;
+      const Real s = -m * (pa + P.p[j] / (rho_b * rho_b)) * c.grad_f;
+      for (int d = 0; d < Dim; ++d) acc[d] += s * dx[d];
+      visc.accumulate(c, acc);
+      visc_max = std::max(visc_max, std::abs(h * c.vdotr / (r2 + eta2)));
+      if (use_xsph && fluid_b) {
+        const Real w = m / (0.5 * (rho_a + rho_b)) * kernel.W(r);
+        for (int d = 0; d < Dim; ++d) xs[d] -= w * c.vab[d];
+      }
+    });
+
+    P.drho[i] = drho;
+    if (fluid_a) {
+      acc[vertical_axis<Dim>] -= prm.gravity;
+      for (int d = 0; d < Dim; ++d) {
+        P.acc[d][i] = acc[d];
+        P.xsph[d][i] = prm.xsph_eps * xs[d];
+      }
+      const Real f = norm(acc);
+      if (f > 0) dtf = std::min(dtf, std::sqrt(h / f));
+      dtcv = std::min(dtcv, h / (c_a + visc_max));
+    } else {
+      for (int d = 0; d < Dim; ++d) {
+        P.acc[d][i] = 0;
+        P.xsph[d][i] = 0;
+      }
+    }
+  }
+  return {dtf, dtcv};
+}
+
+}  // namespace damsph
+
+namespace damsph {
+
+// Force the fluid exerts on each boundary particle (N, or N/m in 2D), equal
+// and opposite to the pressure and viscous terms the fluid receives from it
+// in compute_rates(). Fluid particles get zero. Pressures are refreshed from
+// the current densities. Gather over each boundary particle's fluid
+// neighbours, so the result does not depend on the thread count.
+template <int Dim, class Kernel, class Viscosity, class Neighbors>
+std::vector<Vec<Dim>> boundary_forces(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel,
+                                      const Viscosity& visc, const TaitEos& eos) {
+  const std::size_t n = P.size();
+  const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
+  std::vector<Vec<Dim>> force(n);
+  PositionsView<Dim> X;
+  for (int d = 0; d < Dim; ++d) X[d] = P.x[d];
+  const Real m = P.mass;
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < n; ++b) {
+    if (P.kind[b] == fluid) continue;
+    const Real rho_b = P.rho[b];
+    const Real pb = eos.pressure(rho_b) / (rho_b * rho_b);
+    Vec<Dim> f{};
+    nb.for_each_neighbor(X, b, [&](std::size_t a, const Vec<Dim>& dx_ba, Real r2) {
+      if (P.kind[a] != fluid) return;
+      // The pair as the fluid particle a sees it (dx = x_a - x_b).
+      PairContext<Dim> c;
+      c.dx = dx_ba * Real(-1);
+      c.r2 = r2;
+      c.grad_f = kernel.grad_factor(std::sqrt(r2));
+      c.vdotr = 0;
+      for (int d = 0; d < Dim; ++d) {
+        c.vab[d] = P.v[d][a] - P.v[d][b];
+        c.vdotr += c.vab[d] * c.dx[d];
+      }
+      c.rho_a = P.rho[a];
+      c.rho_b = rho_b;
+      c.c_a = eos.sound_speed(c.rho_a);
+      c.c_b = eos.sound_speed(rho_b);
+      c.mass_b = m;
+      Vec<Dim> acc_a{};
+      const Real pa = eos.pressure(c.rho_a) / (c.rho_a * c.rho_a);
+      const Real s = -m * (pa + pb) * c.grad_f;
+      for (int d = 0; d < Dim; ++d) acc_a[d] = s * c.dx[d];
+      visc.accumulate(c, acc_a);
+      f -= acc_a * m;  // reaction on b
+    });
+    force[b] = f;
+  }
+  return force;
+}
+
+}  // namespace damsph

@@ -1,0 +1,230 @@
+#include "damsph/solver/run.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "damsph/io/files.hpp"
+#include "damsph/io/vtu.hpp"
+#include "damsph/solver/simulation.hpp"
+
+#ifndef DAMSPH_VERSION
+#define DAMSPH_VERSION "0.0.0"
+#endif
+
+namespace damsph {
+
+std::string damsph_version() { return DAMSPH_VERSION; }
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string json_string(const std::string& s) {
+  std::string o = "\"";
+  for (const char ch : s) {
+    switch (ch) {
+      case '"': o += "\\\""; break;
+      case '\\': o += "\\\\"; break;
+      case '\n': o += "\\n"; break;
+      case '\t': o += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(ch) < 0x20) o += fmt::format("\\u{:04x}", static_cast<int>(ch));
+        else o += ch;
+    }
+  }
+  return o + "\"";
+}
+
+// Writes the JSON number for finite values, null otherwise.
+std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
+
+std::string summary_json(const CaseConfig& c, const RunSummary& s) {
+  const double ps = s.wall_seconds > 0 ? static_cast<double>(s.steps) * static_cast<double>(s.fluid_particles + s.boundary_particles) / s.wall_seconds : 0;
+  const double fe = s.wall_seconds > 0 ? static_cast<double>(s.force_evaluations) * static_cast<double>(s.fluid_particles + s.boundary_particles) / s.wall_seconds : 0;
+  std::string j = "{\n";
+  j += fmt::format("  \"damsph_version\": {},\n", json_string(damsph_version()));
+  j += fmt::format("  \"case\": {},\n", json_string(c.name));
+  j += fmt::format("  \"case_file\": {},\n", json_string(c.file));
+  j += fmt::format("  \"dimension\": {},\n", c.dimension);
+  j += fmt::format("  \"fluid_particles\": {},\n", s.fluid_particles);
+  j += fmt::format("  \"boundary_particles\": {},\n", s.boundary_particles);
+  j += fmt::format("  \"steps\": {},\n", s.steps);
+  j += fmt::format("  \"force_evaluations\": {},\n", s.force_evaluations);
+  j += fmt::format("  \"simulated_time\": {},\n", json_number(s.simulated_time));
+  j += fmt::format("  \"end_time\": {},\n", json_number(c.time.end));
+  j += fmt::format("  \"wall_seconds\": {},\n", json_number(s.wall_seconds));
+  j += fmt::format("  \"threads\": {},\n", s.threads);
+  j += fmt::format("  \"particle_steps_per_second\": {},\n", json_number(ps));
+  j += fmt::format("  \"particle_force_evaluations_per_second\": {},\n", json_number(fe));
+  j += fmt::format("  \"bytes_per_particle\": {},\n", json_number(s.bytes_per_particle));
+  j += fmt::format("  \"relative_mass_change\": {},\n", json_number(s.relative_mass_change));
+  j += fmt::format("  \"status\": {},\n", json_string(s.status));
+  j += fmt::format("  \"reason\": {}\n", json_string(s.reason));
+  return j + "}\n";
+}
+
+template <int Dim>
+struct Energies {
+  double kinetic = 0, potential = 0, mass = 0, max_speed = 0;
+  std::size_t fluid = 0, boundary = 0;
+};
+
+// Serial sums: the order is fixed, so the series is reproducible.
+template <int Dim>
+Energies<Dim> energies(const Simulation<Dim>& sim) {
+  const auto& P = sim.particles();
+  const auto& c = sim.config();
+  const Real floor_z = c.tank.interior.lo[Dim - 1];
+  Energies<Dim> e;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!P.is_fluid(i)) {
+      ++e.boundary;
+      continue;
+    }
+    ++e.fluid;
+    const Real v2 = dot(P.vel(i), P.vel(i));
+    e.kinetic += 0.5 * P.mass * v2;
+    e.potential += P.mass * c.physics.gravity * (P.x[Dim - 1][i] - floor_z);
+    e.mass += P.mass;
+    e.max_speed = std::max(e.max_speed, std::sqrt(v2));
+  }
+  return e;
+}
+
+template <int Dim>
+RunSummary run_dim(const CaseConfig& c, const RunOptions& opt) {
+  // Output folder: refuse to touch existing results unless asked to.
+  std::error_code ec;
+  if (fs::exists(opt.out)) {
+    if (!opt.force)
+      throw OutputError(fmt::format("output folder '{}' exists; use --force to replace it", opt.out.string()));
+    fs::remove_all(opt.out, ec);
+    if (ec) throw OutputError(fmt::format("cannot remove '{}': {}", opt.out.string(), ec.message()));
+  }
+  fs::create_directories(opt.out / "frames", ec);
+  if (ec) throw OutputError(fmt::format("cannot create '{}': {}", opt.out.string(), ec.message()));
+
+  auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>((opt.out / "damsph.log").string(), true);
+  std::vector<spdlog::sink_ptr> sinks{file_sink};
+  if (opt.console_log) sinks.push_back(std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
+  spdlog::logger log("damsph", sinks.begin(), sinks.end());
+  log.set_pattern("[%H:%M:%S] [%l] %v");
+  log.flush_on(spdlog::level::info);
+
+  write_file_atomic(opt.out / "case.toml", resolved_case_toml(c));
+  const auto wall0 = std::chrono::steady_clock::now();
+  Simulation<Dim> sim(c);
+  RunSummary s;
+#ifdef _OPENMP
+  s.threads = omp_get_max_threads();
+#endif
+  s.status = "running";
+  const auto e0 = energies(sim);
+  s.fluid_particles = e0.fluid;
+  s.boundary_particles = e0.boundary;
+  log.info("damsph {} case '{}' ({}D): {} fluid + {} boundary particles, dx = {} m, h = {} m, c0 = {:.4g} m/s, "
+           "{} threads",
+           damsph_version(), c.name, Dim, e0.fluid, e0.boundary, c.particles.dx, c.h, c.physics.c0, s.threads);
+  write_file_atomic(opt.out / "summary.json", summary_json(c, s));
+
+  std::ofstream series(opt.out / "series.csv");
+  series << "time,dt,kinetic_energy,potential_energy,total_mass,fluid_particles,boundary_particles,outflow,leaked,"
+            "max_speed,dt_limit\n";
+  PvdSeries pvd(opt.out / "frames.pvd");
+  int frame = 0;
+  Real last_frame_time = -1;
+  auto write_frame = [&] {
+    const std::string name = fmt::format("frames/frame_{:05d}.vtu", frame++);
+    write_file_atomic(opt.out / name, vtu_document<Dim>(sim.particles(), sim.time()));
+    pvd.add(sim.time(), name);
+    last_frame_time = sim.time();
+  };
+  StepInfo last{};
+  Real last_row_time = -1;
+  auto write_row = [&] {
+    last_row_time = sim.time();
+    const auto e = energies(sim);
+    series << fmt::format("{:.9g},{:.6g},{:.10g},{:.10g},{:.10g},{},{},{},{},{:.6g},{}\n", sim.time(), last.dt,
+                          e.kinetic, e.potential, e.mass, e.fluid, e.boundary, sim.outflow_count(),
+                          sim.leaked_count(), e.max_speed, last.limit == DtLimit::Force ? "force" : "viscous");
+    series.flush();
+  };
+  if (c.output.frames) write_frame();
+  write_row();
+
+  const bool tty = opt.progress && isatty(fileno(stderr));
+  auto last_progress = std::chrono::steady_clock::now();
+  const Real eps = 1e-12 * c.time.end;
+  Real next_row = c.output.series_interval;
+  Real next_frame = c.output.frame_interval > 0 ? c.output.frame_interval : c.time.end;
+  std::optional<Instability> bad;
+  while (sim.time() < c.time.end - eps && (c.time.max_steps == 0 || sim.steps() < c.time.max_steps)) {
+    last = sim.step();
+    if ((bad = sim.check_health())) break;
+    if (sim.time() >= next_row - eps) {
+      write_row();
+      while (next_row <= sim.time() + eps) next_row += c.output.series_interval > 0 ? c.output.series_interval : 1e300;
+    }
+    if (c.output.frames && sim.time() >= next_frame - eps) {
+      write_frame();
+      while (next_frame <= sim.time() + eps) next_frame += c.output.frame_interval > 0 ? c.output.frame_interval : 1e300;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (tty && now - last_progress > std::chrono::milliseconds(500)) {
+      last_progress = now;
+      const double wall = std::chrono::duration<double>(now - wall0).count();
+      const double frac = sim.time() / c.time.end;
+      const double eta = frac > 0 ? wall * (1 - frac) / frac : 0;
+      std::fprintf(stderr, "\r  t = %.4f / %.4g s  %5.1f %%  %8.0f steps/s  ETA %6.0f s   ", sim.time(), c.time.end,
+                   100 * frac, static_cast<double>(sim.steps()) / wall, eta);
+      std::fflush(stderr);
+    }
+  }
+  if (tty) std::fprintf(stderr, "\n");
+
+  if (!bad) {
+    if (sim.time() > last_frame_time && c.output.frames) write_frame();
+    if (sim.time() > last_row_time) write_row();
+  }
+  s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  s.steps = sim.steps();
+  s.force_evaluations = sim.force_evaluations();
+  s.simulated_time = sim.time();
+  const auto e1 = energies(sim);
+  s.relative_mass_change = e0.mass > 0 ? (e1.mass - e0.mass) / e0.mass : 0;
+  s.bytes_per_particle = sim.bytes_per_particle();
+  if (bad) {
+    s.status = "unstable";
+    s.reason = fmt::format("at t = {:.6g} s, step {}, particle {}: {}", bad->time, bad->step, bad->particle_id,
+                           bad->reason);
+    log.error("run stopped: {}", s.reason);
+  } else {
+    s.status = "completed";
+    log.info("completed {} steps to t = {:.6g} s in {:.2f} s wall ({:.3g} particle-steps/s); outflow {}, leaked {}",
+             s.steps, s.simulated_time, s.wall_seconds,
+             s.wall_seconds > 0 ? static_cast<double>(s.steps * static_cast<long>(e0.fluid + e0.boundary)) / s.wall_seconds : 0.0,
+             sim.outflow_count(), sim.leaked_count());
+  }
+  write_file_atomic(opt.out / "summary.json", summary_json(c, s));
+  return s;
+}
+
+}  // namespace
+
+RunSummary run_case(const CaseConfig& c, const RunOptions& opt) {
+  return c.dimension == 2 ? run_dim<2>(c, opt) : run_dim<3>(c, opt);
+}
+
+}  // namespace damsph

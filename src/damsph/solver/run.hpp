@@ -1,0 +1,43 @@
+// Runs a validated case into an output folder: frames, time series,
+// summary, log and a live progress line. Used by `damsph run` and the tests.
+#pragma once
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+
+#include "damsph/case/case_config.hpp"
+
+namespace damsph {
+
+struct RunOptions {
+  std::filesystem::path out;
+  bool force = false;      // replace an existing output folder
+  bool progress = true;    // live progress line when stderr is a terminal
+  bool console_log = true; // log lines on stderr as well as in the log file
+};
+
+struct RunSummary {
+  std::string status;  // "completed" or "unstable"
+  std::string reason;  // why it stopped early, empty when completed
+  long steps = 0;
+  long force_evaluations = 0;
+  double simulated_time = 0;
+  double wall_seconds = 0;
+  int threads = 1;
+  std::size_t fluid_particles = 0, boundary_particles = 0;
+  double relative_mass_change = 0;
+  double bytes_per_particle = 0;
+};
+
+// The output folder exists and --force was not given, or cannot be made.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+RunSummary run_case(const CaseConfig& c, const RunOptions& opt);
+
+std::string damsph_version();
+
+}  // namespace damsph

@@ -1,0 +1,170 @@
+#include "damsph/solver/simulation.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+
+#include "damsph/geometry/setup.hpp"
+
+namespace damsph {
+
+namespace {
+template <int Dim>
+Vec<Dim> lo_of(const Box& b) {
+  Vec<Dim> v;
+  for (int d = 0; d < Dim; ++d) v[d] = b.lo[d];
+  return v;
+}
+template <int Dim>
+Vec<Dim> hi_of(const Box& b) {
+  Vec<Dim> v;
+  for (int d = 0; d < Dim; ++d) v[d] = b.hi[d];
+  return v;
+}
+}  // namespace
+
+template <int Dim>
+Simulation<Dim>::Simulation(const CaseConfig& c)
+    : cfg_(c),
+      P_(std::make_unique<Particles<Dim>>()),
+      eos_(c.physics.rho0, c.physics.c0, c.physics.gamma),
+      kernel_(Wendland<Dim>(c.h)),
+      viscosity_(ArtificialViscosity(c.physics.viscosity.alpha, c.h)),
+      integrator_(c.physics.rho0),
+      domain_(particle_domain<Dim>(c)),
+      cells_(lo_of<Dim>(domain_), hi_of<Dim>(domain_), 2 * c.h) {
+  if (c.dimension != Dim) throw std::logic_error("Simulation dimension does not match the case");
+  build_particles<Dim>(cfg_, *P_);
+  initial_fluid_ = fluid_count();
+  rate_params_ = {c.physics.gravity, c.physics.xsph_epsilon, c.h};
+}
+
+template <int Dim>
+std::size_t Simulation<Dim>::fluid_count() const {
+  std::size_t n = 0;
+  for (auto k : P_->kind) n += k == static_cast<std::uint8_t>(Kind::Fluid);
+  return n;
+}
+
+template <int Dim>
+double Simulation<Dim>::bytes_per_particle() const {
+  const double n = static_cast<double>(std::max<std::size_t>(1, P_->size()));
+  return (static_cast<double>(P_->bytes()) + static_cast<double>(cells_.bytes() + perm_.capacity() * 4)) / n +
+         8.0;  // the registry's scratch array used while permuting
+}
+
+template <int Dim>
+RateLimits Simulation<Dim>::evaluate_rates() {
+  // Sort by cell before every evaluation: neighbours become contiguous in
+  // memory and the cell ranges stay exact after particles move.
+  PositionsView<Dim> X;
+  for (int d = 0; d < Dim; ++d) X[d] = P_->x[d];
+  cells_.build(X, perm_);
+  P_->registry.apply_permutation(perm_);
+  ++evaluations_;
+  return std::visit(
+      [&](const auto& kernel, const auto& visc) {
+        return compute_rates<Dim>(*P_, cells_, kernel, visc, eos_, rate_params_);
+      },
+      kernel_, viscosity_);
+}
+
+template <int Dim>
+std::vector<Vec<Dim>> Simulation<Dim>::boundary_forces() {
+  PositionsView<Dim> X;
+  for (int d = 0; d < Dim; ++d) X[d] = P_->x[d];
+  cells_.build(X, perm_);
+  P_->registry.apply_permutation(perm_);
+  return std::visit(
+      [&](const auto& kernel, const auto& visc) { return damsph::boundary_forces<Dim>(*P_, cells_, kernel, visc, eos_); },
+      kernel_, viscosity_);
+}
+
+template <int Dim>
+Real Simulation<Dim>::choose_dt(const RateLimits& l, DtLimit& which) const {
+  which = l.dt_force < l.dt_cv ? DtLimit::Force : DtLimit::Viscous;
+  Real dt = cfg_.time.cfl * std::min(l.dt_force, l.dt_cv);
+  // Land exactly on the end time.
+  const Real left = cfg_.time.end - time_;
+  if (dt > left) dt = left;
+  return dt;
+}
+
+// The step pipeline: neighbours + rates at t^n -> time step -> predictor ->
+// neighbours + rates at t^{n+1/2} -> corrector. Health checks and output
+// triggers follow in the caller (run.cpp), once per step.
+template <int Dim>
+StepInfo Simulation<Dim>::step() {
+  StepInfo info;
+  const RateLimits limits = evaluate_rates();
+  info.dt = choose_dt(limits, info.limit);
+  integrator_.step(*P_, info.dt, [&] { evaluate_rates(); });
+  time_ += info.dt;
+  ++steps_;
+  return info;
+}
+
+template <int Dim>
+std::optional<Instability> Simulation<Dim>::check_health() {
+  auto& P = *P_;
+  const std::size_t n = P.size();
+  const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
+  const Real rho_lo = cfg_.health.rho_min_ratio * cfg_.physics.rho0;
+  const Real rho_hi = cfg_.health.rho_max_ratio * cfg_.physics.rho0;
+
+  // First failing particle in index order (deterministic).
+  for (std::size_t i = 0; i < n; ++i) {
+    bool finite = std::isfinite(P.rho[i]);
+    for (int d = 0; d < Dim; ++d) finite = finite && std::isfinite(P.x[d][i]) && std::isfinite(P.v[d][i]);
+    const auto where = [&] {
+      std::string s = "(";
+      for (int d = 0; d < Dim; ++d) s += fmt::format("{}{:.4g}", d ? ", " : "", P.x[d][i]);
+      return s + ") m";
+    };
+    if (!finite)
+      return Instability{time_, steps_, P.id[i],
+                         fmt::format("non-finite position, velocity or density at {}", where())};
+    if (P.rho[i] < rho_lo || P.rho[i] > rho_hi)
+      return Instability{time_, steps_, P.id[i],
+                         fmt::format("density {:.6g} kg/m^3 outside [{:.6g}, {:.6g}] at {} "
+                                     "(time step too large or speed of sound too low)",
+                                     P.rho[i], rho_lo, rho_hi, where())};
+  }
+
+  // Remove particles that left the domain: through an open side that is
+  // outflow; through a closed wall it is a leak, a sign of instability.
+  std::vector<std::uint32_t> keep;
+  keep.reserve(n);
+  std::optional<std::uint32_t> first_leak;
+  for (std::size_t i = 0; i < n; ++i) {
+    bool out = false, leak = false;
+    for (int d = 0; d < Dim; ++d) {
+      const bool below = P.x[d][i] < domain_.lo[d], above = P.x[d][i] > domain_.hi[d];
+      if (below || above) {
+        out = true;
+        if (!cfg_.tank.open[static_cast<std::size_t>(d)][above ? 1 : 0]) leak = true;
+      }
+    }
+    if (!out) {
+      keep.push_back(static_cast<std::uint32_t>(i));
+      continue;
+    }
+    if (P.kind[i] != fluid) continue;
+    if (leak) {
+      ++leaked_;
+      if (!first_leak) first_leak = P.id[i];
+    } else {
+      ++outflow_;
+    }
+  }
+  if (keep.size() != n) P.registry.apply_permutation(keep);
+  if (static_cast<double>(leaked_) > cfg_.health.max_lost_fraction * static_cast<double>(initial_fluid_))
+    return Instability{time_, steps_, first_leak.value_or(0),
+                       fmt::format("{} fluid particles crossed closed walls (limit {:.3g} % of {})", leaked_,
+                                   100 * cfg_.health.max_lost_fraction, initial_fluid_)};
+  return std::nullopt;
+}
+
+template class Simulation<2>;
+template class Simulation<3>;
+
+}  // namespace damsph

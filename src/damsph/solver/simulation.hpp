@@ -1,0 +1,96 @@
+// One simulation: particles, neighbour search, physics options and the step
+// pipeline. Library code: no globals, no exit(); errors are exceptions.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "damsph/case/case_config.hpp"
+#include "damsph/core/particles.hpp"
+#include "damsph/integrate/predictor_corrector.hpp"
+#include "damsph/kernels/wendland.hpp"
+#include "damsph/nsearch/cell_list.hpp"
+#include "damsph/physics/eos.hpp"
+#include "damsph/physics/rates.hpp"
+#include "damsph/physics/viscosity.hpp"
+
+namespace damsph {
+
+// Physics options, chosen once per run. Adding an option = adding a type
+// to one of these variants (and its tests); the pair loop is shared.
+template <int Dim>
+using KernelOption = std::variant<Wendland<Dim>>;
+using ViscosityOption = std::variant<ArtificialViscosity>;
+
+enum class DtLimit { Force, Viscous };
+
+struct StepInfo {
+  Real dt = 0;
+  DtLimit limit = DtLimit::Viscous;
+};
+
+// Why a run stopped early: when, where, what.
+struct Instability {
+  Real time = 0;
+  long step = 0;
+  std::uint32_t particle_id = 0;
+  std::string reason;
+};
+
+template <int Dim>
+class Simulation {
+ public:
+  explicit Simulation(const CaseConfig& c);
+
+  const CaseConfig& config() const { return cfg_; }
+  Particles<Dim>& particles() { return *P_; }
+  const Particles<Dim>& particles() const { return *P_; }
+  Real time() const { return time_; }
+  long steps() const { return steps_; }
+  long force_evaluations() const { return evaluations_; }
+  std::size_t fluid_count() const;
+  std::size_t initial_fluid_count() const { return initial_fluid_; }
+  std::size_t boundary_count() const { return P_->size() - fluid_count(); }
+  std::size_t outflow_count() const { return outflow_; }
+  std::size_t leaked_count() const { return leaked_; }
+  // Bytes per particle held by the particle store and the neighbour search.
+  double bytes_per_particle() const;
+
+  // Advances one step (time step chosen from the current state).
+  StepInfo step();
+  // Removes particles that left the domain, then checks for NaN, density
+  // out of bounds and too many particles lost through closed walls.
+  std::optional<Instability> check_health();
+
+  // Re-evaluates the rates at the current state (public for tests).
+  RateLimits evaluate_rates();
+
+  // Force of the fluid on every boundary particle (zero for fluid), N (N/m in 2D).
+  std::vector<Vec<Dim>> boundary_forces();
+
+ private:
+  Real choose_dt(const RateLimits& l, DtLimit& which) const;
+
+  CaseConfig cfg_;
+  std::unique_ptr<Particles<Dim>> P_;
+  TaitEos eos_;
+  KernelOption<Dim> kernel_;
+  ViscosityOption viscosity_;
+  PredictorCorrector integrator_;
+  Box domain_;
+  CellList<Dim> cells_;
+  std::vector<std::uint32_t> perm_;
+  RateParams rate_params_;
+  Real time_ = 0;
+  long steps_ = 0;
+  long evaluations_ = 0;
+  std::size_t initial_fluid_ = 0, outflow_ = 0, leaked_ = 0;
+};
+
+extern template class Simulation<2>;
+extern template class Simulation<3>;
+
+}  // namespace damsph

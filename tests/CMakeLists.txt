@@ -1,0 +1,33 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per tier; ctest labels select the tier.
+function(damsph_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE damsph::core GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE DAMSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             DAMSPH_EXE="$<TARGET_FILE:damsph>")
+  damsph_set_warnings(${name})
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+damsph_test(unit_tests unit
+  unit/test_kernels.cpp unit/test_neighbours.cpp unit/test_case_file.cpp unit/test_geometry.cpp)
+damsph_test(regression_tests regression
+  regression/test_still_water.cpp regression/test_determinism.cpp regression/test_cli.cpp)
+add_dependencies(regression_tests damsph)
+damsph_test(validation_quick_tests validation_quick validation/test_martin_moyce.cpp)
+
+# Reading frames back as ParaView would (VTK's own reader), in Debian's Python.
+find_program(DAMSPH_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(DAMSPH_PYTHON)
+  add_test(NAME vtu_readback
+           COMMAND ${DAMSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_vtu_readback.py
+                   $<TARGET_FILE:damsph> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(vtu_readback PROPERTIES LABELS regression)
+  add_test(NAME plot_run
+           COMMAND ${DAMSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plot_run.py
+                   $<TARGET_FILE:damsph> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(plot_run PROPERTIES LABELS regression)
+endif()

@@ -1,0 +1,137 @@
+// Still water in a closed tank stays still: after 1 s the largest speed is
+// below 0.02 sqrt(g H), the floor pressure (the fluid's force on the floor
+// per area, averaged over 0.5-1 s) is rho0 g H within 5 %, the pressure
+// gradient of the particles is rho0 g within 10 % (15 % in the 8-particle-deep 3D tank), no particle is lost and
+// the mass is unchanged. 2D and a small 3D tank.
+#include <gtest/gtest.h>
+
+#include "damsph/solver/simulation.hpp"
+#include "test_util.hpp"
+
+using namespace damsph;
+
+namespace {
+// Floor pressure as a pressure plate sees it: the vertical force of the
+// fluid on the floor's boundary particles over the horizontal band
+// [lo, hi) (fractions of the tank), divided by that area (length in 2D).
+template <int Dim>
+double floor_pressure(Simulation<Dim>& sim, const CaseConfig& c, double lo = 0, double hi = 1) {
+  const auto f = sim.boundary_forces();
+  const auto& P = sim.particles();
+  double fz = 0, area = 1;
+  for (int d = 0; d < Dim - 1; ++d) area *= (hi - lo) * c.tank.interior.hi[d];
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (P.is_fluid(i) || P.x[Dim - 1][i] > 0) continue;
+    bool inside = true;
+    for (int d = 0; d < Dim - 1; ++d) {
+      // Wall columns beyond the side faces count with the floor's edge.
+      const double x = std::clamp(P.x[d][i], 0.0, c.tank.interior.hi[d] * (1 - 1e-12));
+      inside = inside && x >= lo * c.tank.interior.hi[d] && x < hi * c.tank.interior.hi[d];
+    }
+    if (inside) fz += f[i][Dim - 1];
+  }
+  return -fz / area;
+}
+
+// The pressure profile: a least-squares line p = p0 - s z through the fluid
+// below 3/4 of the depth, away from the side walls; s is dp/dz.
+template <int Dim>
+std::pair<double, double> fit_profile(const Particles<Dim>& P, const CaseConfig& c, double H) {
+  double n = 0, sz = 0, sp = 0, szz = 0, szp = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!P.is_fluid(i)) continue;
+    const double z = P.x[Dim - 1][i];
+    bool use = z < 0.75 * H;
+    for (int d = 0; d < Dim - 1; ++d)
+      use = use && P.x[d][i] > 0.25 * c.tank.interior.hi[d] && P.x[d][i] < 0.75 * c.tank.interior.hi[d];
+    if (!use) continue;
+    n += 1;
+    sz += z;
+    sp += P.p[i];
+    szz += z * z;
+    szp += z * P.p[i];
+  }
+  const double slope = (n * szp - sz * sp) / (n * szz - sz * sz);
+  return {(sp - slope * sz) / n, -slope};
+}
+
+template <int Dim>
+void run_still_water(const CaseConfig& c, double gradient_tolerance) {
+  Simulation<Dim> sim(c);
+  const std::size_t n0 = sim.fluid_count();
+  const double m0 = static_cast<double>(n0) * sim.particles().mass;
+  const double H = c.fluid[0].box.hi[Dim - 1];
+  double p0_sum = 0, slope_sum = 0, floor_sum = 0, central_sum = 0, next_sample = 0.5;
+  int samples = 0;
+  while (sim.time() < c.time.end - 1e-12) {
+    sim.step();
+    ASSERT_FALSE(sim.check_health().has_value()) << "unstable at t = " << sim.time();
+    if (sim.time() >= next_sample) {  // average over the last 0.5 s
+      const auto [p0, slope] = fit_profile<Dim>(sim.particles(), c, H);
+      p0_sum += p0;
+      floor_sum += floor_pressure<Dim>(sim, c);
+      central_sum += floor_pressure<Dim>(sim, c, 0.25, 0.75);
+      slope_sum += slope;
+      ++samples;
+      next_sample += 0.01;
+    }
+  }
+  const auto& P = sim.particles();
+  const double vmax_allowed = 0.02 * std::sqrt(c.physics.gravity * H);
+  double vmax = 0;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (P.is_fluid(i)) vmax = std::max(vmax, norm(P.vel(i)));
+  ASSERT_GT(samples, 10);
+  const double p_floor = floor_sum / samples, p_central = central_sum / samples, p_fit = p0_sum / samples, slope = slope_sum / samples;
+  const double rho_g = c.physics.rho0 * c.physics.gravity;
+  std::printf("still water %dD: max|v| = %.4g m/s (limit %.4g), floor pressure %.1f Pa vs rho0 g H = %.1f Pa "
+              "(%+.2f %%), central half %+.2f %%; fitted profile: p(0) %+.2f %%, dp/dz %+.2f %% of rho0 g\n",
+              Dim, vmax, vmax_allowed, p_floor, rho_g * H, 100 * (p_floor / (rho_g * H) - 1),
+              100 * (p_central / (rho_g * H) - 1),
+              100 * (p_fit / (rho_g * H) - 1), 100 * (slope / rho_g - 1));
+  EXPECT_LT(vmax, vmax_allowed);
+  EXPECT_NEAR(p_floor / (rho_g * H), 1.0, 0.05);
+  EXPECT_NEAR(slope / rho_g, 1.0, gradient_tolerance);  // particle pressures are noisy without density diffusion
+  EXPECT_EQ(sim.fluid_count(), n0);
+  EXPECT_EQ(sim.leaked_count(), 0u);
+  EXPECT_DOUBLE_EQ(static_cast<double>(sim.fluid_count()) * P.mass, m0);
+}
+}  // namespace
+
+TEST(StillWater, Tank2D) {
+  const auto c = test::case_from_text(R"(
+[case]
+name = "still2d"
+dimension = 2
+[tank]
+min = [0.0, 0.0]
+max = [0.5, 0.3]
+[[fluid]]
+min = [0.0, 0.0]
+max = [0.5, 0.2]
+[particles]
+dx = 0.01
+[time]
+end = 1.0
+)");
+  run_still_water<2>(c, 0.10);
+}
+
+TEST(StillWater, Tank3D) {
+  const auto c = test::case_from_text(R"(
+[case]
+name = "still3d"
+dimension = 3
+[tank]
+min = [0.0, 0.0, 0.0]
+max = [0.15, 0.15, 0.15]
+[[fluid]]
+min = [0.0, 0.0, 0.0]
+max = [0.15, 0.15, 0.1]
+[particles]
+dx = 0.0125
+[time]
+end = 1.0
+)");
+  run_still_water<3>(c, 0.15);  // only 8 particles deep
+}

@@ -1,0 +1,138 @@
+// Case-file reading: defaults, overrides, and every documented error with
+// its file, line and key (docs/case-file.md, "Errors").
+#include <gtest/gtest.h>
+
+#include "damsph/case/case_config.hpp"
+#include "test_util.hpp"
+
+using namespace damsph;
+
+namespace {
+const char* kGood = R"(# line 1
+[case]
+name = "t"
+dimension = 2
+
+[tank]
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+
+[[fluid]]
+min = [0.0, 0.0]
+max = [0.25, 0.2]
+
+[particles]
+dx = 0.01
+)";
+
+// Replaces the first occurrence of `from` in the good case.
+std::string edit(const std::string& from, const std::string& to) {
+  std::string s = kGood;
+  const auto k = s.find(from);
+  EXPECT_NE(k, std::string::npos) << from;
+  return s.replace(k, from.size(), to);
+}
+
+struct Expect {
+  int line;
+  std::string key;
+  std::string words;
+};
+
+void expect_error(const std::string& text, const Expect& e, const std::vector<std::string>& sets = {}) {
+  try {
+    test::case_from_text(text, sets);
+    FAIL() << "no error for: " << e.words;
+  } catch (const CaseError& err) {
+    EXPECT_EQ(err.line(), e.line) << err.what();
+    EXPECT_EQ(err.key(), e.key) << err.what();
+    EXPECT_NE(std::string(err.what()).find(e.words), std::string::npos) << err.what();
+    EXPECT_NE(std::string(err.what()).find(".toml"), std::string::npos) << "no file in: " << err.what();
+  }
+}
+}  // namespace
+
+TEST(CaseFile, DefaultsAndDerivedValues) {
+  const auto c = test::case_from_text(kGood);
+  EXPECT_EQ(c.dimension, 2);
+  EXPECT_DOUBLE_EQ(c.particles.h_over_dx, 1.3);
+  EXPECT_DOUBLE_EQ(c.h, 0.013);
+  EXPECT_DOUBLE_EQ(c.h_swl, 0.2);
+  EXPECT_NEAR(c.physics.c0, 10 * std::sqrt(9.81 * 0.2), 1e-12);  // default c0 = 10 sqrt(g h_swl)
+  EXPECT_NEAR(c.tait_b, c.physics.c0 * c.physics.c0 * 1000 / 7, 1e-9);
+  EXPECT_DOUBLE_EQ(c.time.cfl, 0.2);
+  EXPECT_TRUE(c.tank.open[1][1]);   // open top by default
+  EXPECT_FALSE(c.tank.open[0][1]);
+}
+
+TEST(CaseFile, ResolvedCaseReadsBackIdentically) {
+  const auto c = test::case_from_text(kGood, {"physics.c0=15", "tank.open=[\"z+\", \"x+\"]"});
+  const auto again = test::case_from_text(resolved_case_toml(c));
+  EXPECT_EQ(resolved_case_toml(c), resolved_case_toml(again));
+  EXPECT_DOUBLE_EQ(again.physics.c0, 15);
+  EXPECT_TRUE(again.tank.open[0][1]);
+}
+
+TEST(CaseFile, OverridesReplaceAnyKey) {
+  const auto c = test::case_from_text(kGood, {"particles.dx=0.005", "fluid[0].max=[0.3, 0.1]",
+                                              "physics.viscosity.alpha=0.02", "particles.lattice=staggered"});
+  EXPECT_DOUBLE_EQ(c.particles.dx, 0.005);
+  EXPECT_DOUBLE_EQ(c.fluid[0].box.hi[0], 0.3);
+  EXPECT_DOUBLE_EQ(c.physics.viscosity.alpha, 0.02);
+  EXPECT_EQ(c.particles.lattice, Lattice::Staggered);
+}
+
+TEST(CaseFile, UnknownKeyNamesLineAndKey) {
+  expect_error(edit("dx = 0.01", "dx = 0.01\nspacing = 3"), {16, "particles.spacing", "unknown key"});
+  expect_error(edit("[particles]", "[particle]"), {14, "particle", "unknown key"});
+}
+
+TEST(CaseFile, WrongType) {
+  expect_error(edit("dx = 0.01", "dx = \"fine\""), {15, "particles.dx", "expected a number"});
+  expect_error(edit("dimension = 2", "dimension = 2.5"), {4, "case.dimension", "expected an integer"});
+  expect_error(edit("max = [1.0, 0.5]", "max = 1.0"), {8, "tank.max", "expected an array"});
+}
+
+TEST(CaseFile, OutOfRange) {
+  expect_error(edit("dx = 0.01", "dx = -0.01"), {15, "particles.dx", "out of range"});
+  expect_error(edit("dimension = 2", "dimension = 4"), {4, "case.dimension", "out of range"});
+  expect_error(edit("dx = 0.01", "dx = 0.01\nh_over_dx = 9"), {16, "particles.h_over_dx", "out of range"});
+}
+
+TEST(CaseFile, FluidOutsideTheTank) {
+  expect_error(edit("max = [0.25, 0.2]", "max = [1.25, 0.2]"), {12, "fluid[0].max", "outside the tank"});
+}
+
+TEST(CaseFile, WrongVectorLengthAndChoice) {
+  expect_error(edit("min = [0.0, 0.0]", "min = [0.0, 0.0, 0.0]"), {7, "tank.min", "expected 2 numbers"});
+  expect_error(edit("dx = 0.01", "dx = 0.01\nlattice = \"hexagonal\""), {16, "particles.lattice", "unknown choice"});
+  expect_error(edit("max = [1.0, 0.5]", "max = [1.0, 0.5]\nopen = [\"top\"]"), {9, "tank.open", "unknown side"});
+}
+
+TEST(CaseFile, MissingRequiredKey) {
+  expect_error(edit("dx = 0.01", ""), {14, "particles.dx", "required key is missing"});
+}
+
+TEST(CaseFile, SyntaxError) {
+  expect_error(edit("dx = 0.01", "dx = = 0.01"), {15, "", "TOML syntax error"});
+}
+
+TEST(CaseFile, UnreadableFile) {
+  try {
+    read_case("/nonexistent/damsph.toml");
+    FAIL();
+  } catch (const CaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/damsph.toml"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
+  }
+}
+
+TEST(CaseFile, BadOverrideIsReported) {
+  try {
+    test::case_from_text(kGood, {"particles.dx=-1"});
+    FAIL();
+  } catch (const CaseError& e) {
+    EXPECT_EQ(e.key(), "particles.dx");
+    EXPECT_NE(std::string(e.what()).find("--set particles.dx=-1"), std::string::npos) << e.what();
+  }
+}

@@ -1,0 +1,121 @@
+// Case setup: lattice fill counts, wall layers (depths, no gaps at corners,
+// open sides), hydrostatic initial density.
+#include <gtest/gtest.h>
+
+#include "damsph/geometry/setup.hpp"
+#include "damsph/physics/eos.hpp"
+#include "test_util.hpp"
+
+using namespace damsph;
+
+TEST(Lattice, CartesianAndStaggeredFillTheVolume) {
+  Box b;
+  b.lo = {0, 0, 0};
+  b.hi = {0.3, 0.2, 0.1};
+  const Real dx = 0.01;
+  std::size_t n2 = 0, n3 = 0, s2 = 0, s3 = 0;
+  fill_lattice<2>(b, dx, Lattice::Cartesian, [&](const Vec<2>& x) {
+    ++n2;
+    EXPECT_GT(x[0], 0);
+    EXPECT_LT(x[1], 0.2);
+  });
+  fill_lattice<3>(b, dx, Lattice::Cartesian, [&](const Vec<3>&) { ++n3; });
+  fill_lattice<2>(b, dx, Lattice::Staggered, [&](const Vec<2>& x) {
+    ++s2;
+    EXPECT_TRUE(x[0] > 0 && x[0] < 0.3 && x[1] > 0 && x[1] < 0.2);
+  });
+  fill_lattice<3>(b, dx, Lattice::Staggered, [&](const Vec<3>&) { ++s3; });
+  EXPECT_EQ(n2, 30u * 20u);
+  EXPECT_EQ(n3, 30u * 20u * 10u);
+  // Staggered: each particle stands for dx^Dim too (to within the boundary rows).
+  EXPECT_NEAR(static_cast<double>(s2) / 600.0, 1.0, 0.05);
+  EXPECT_NEAR(static_cast<double>(s3) / 6000.0, 1.0, 0.05);
+}
+
+TEST(TankWalls, TwoStaggeredLayersCloseFloorSidesAndCorners) {
+  TankConfig t;
+  t.interior.lo = {0, 0, 0};
+  t.interior.hi = {1.0, 0.5, 0};
+  t.open[1][1] = true;  // open top
+  const Real dx = 0.02;
+  const auto w = tank_walls<2>(t, dx, 2);
+  ASSERT_FALSE(w.empty());
+  for (const auto& x : w) {
+    const bool inside = x[0] > 0 && x[0] < 1 && x[1] > 0 && x[1] < 0.5;
+    EXPECT_FALSE(inside);
+    EXPECT_LE(x[1], 0.5 + 1e-12) << "no wall above an open top";
+    const Real depth = std::max({-x[0], x[0] - 1.0, -x[1]});
+    EXPECT_TRUE(std::abs(depth - 0.5 * dx) < 1e-12 || std::abs(depth - dx) < 1e-12) << depth;
+  }
+  // No gaps: every point of the wetted faces has a wall particle within dx.
+  auto nearest = [&](Real px, Real pz) {
+    Real best = 1e9;
+    for (const auto& x : w) best = std::min(best, std::hypot(x[0] - px, x[1] - pz));
+    return best;
+  };
+  for (int i = 0; i <= 200; ++i) {
+    EXPECT_LE(nearest(i * 0.005, 0.0), dx * 0.75);       // floor
+    EXPECT_LE(nearest(0.0, i * 0.0025), dx * 0.75);      // left wall
+    EXPECT_LE(nearest(1.0, i * 0.0025), dx * 0.75);      // right wall
+  }
+  EXPECT_LE(nearest(0, 0), dx);
+  EXPECT_LE(nearest(1, 0), dx);
+  // Per unit length of wall: two layers, one particle per dx each.
+  EXPECT_NEAR(static_cast<double>(w.size()), 2.0 * (1.0 + 2 * 0.5) / dx, 12);
+}
+
+TEST(TankWalls, ThreeDimensionalWallsCoverEdges) {
+  TankConfig t;
+  t.interior.lo = {0, 0, 0};
+  t.interior.hi = {0.2, 0.1, 0.1};
+  t.open[2][1] = true;
+  const Real dx = 0.01;
+  const auto w = tank_walls<3>(t, dx, 2);
+  Real worst = 0;
+  for (int i = 0; i <= 20; ++i)
+    for (int k = 0; k <= 10; ++k) {
+      // Points on the bottom edge and the vertical edges.
+      const Vec<3> probes[3] = {Vec<3>{{i * 0.01, 0.0, 0.0}}, Vec<3>{{0.0, 0.0, k * 0.01}},
+                                Vec<3>{{0.2, 0.1, k * 0.01}}};
+      for (const auto& p : probes) {
+        Real best = 1e9;
+        for (const auto& x : w) best = std::min(best, norm(x - p));
+        worst = std::max(worst, best);
+      }
+    }
+  EXPECT_LE(worst, 0.9 * dx);
+}
+
+TEST(Setup, HydrostaticDensityAndMass) {
+  const auto c = test::case_from_text(R"(
+[case]
+name = "hs"
+dimension = 2
+[tank]
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+[[fluid]]
+min = [0.0, 0.0]
+max = [0.4, 0.3]
+[wet_bed]
+depth = 0.05
+[particles]
+dx = 0.01
+)");
+  Particles<2> P;
+  build_particles<2>(c, P);
+  const TaitEos eos(c.physics.rho0, c.physics.c0, c.physics.gamma);
+  std::size_t fluid = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!P.is_fluid(i)) continue;
+    ++fluid;
+    const Real surface = P.x[0][i] < 0.4 ? 0.3 : 0.05;
+    EXPECT_NEAR(eos.pressure(P.rho[i]), c.physics.rho0 * c.physics.gravity * (surface - P.x[1][i]), 1e-6);
+  }
+  EXPECT_EQ(fluid, 40u * 30u + 60u * 5u);
+  EXPECT_DOUBLE_EQ(P.mass, 1000 * 0.01 * 0.01);
+  // Ids are unique.
+  std::vector<std::uint32_t> ids(P.id);
+  std::sort(ids.begin(), ids.end());
+  EXPECT_EQ(std::adjacent_find(ids.begin(), ids.end()), ids.end());
+}

@@ -1,0 +1,132 @@
+// The cell list finds exactly the brute-force neighbour pairs: random
+// points, lattice points on cell faces, points in the corners and beyond the
+// grid, in 2D and 3D.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+#include <set>
+
+#include "damsph/core/particles.hpp"
+#include "damsph/nsearch/cell_list.hpp"
+
+using namespace damsph;
+
+namespace {
+template <int Dim>
+std::set<std::pair<std::uint32_t, std::uint32_t>> pairs_of(const auto& search, const std::array<std::vector<Real>, Dim>& x,
+                                                             const std::vector<std::uint32_t>& id) {
+  PositionsView<Dim> X;
+  for (int d = 0; d < Dim; ++d) X[d] = x[d];
+  std::set<std::pair<std::uint32_t, std::uint32_t>> s;
+  for (std::size_t i = 0; i < x[0].size(); ++i)
+    search.for_each_neighbor(X, i, [&](std::size_t j, const Vec<Dim>& dx, Real r2) {
+      Real r2c = 0;
+      for (int d = 0; d < Dim; ++d) r2c += dx[d] * dx[d];
+      EXPECT_DOUBLE_EQ(r2, r2c);
+      s.insert({id[i], id[j]});
+    });
+  return s;
+}
+
+template <int Dim>
+void check(std::array<std::vector<Real>, Dim> x, Vec<Dim> lo, Vec<Dim> hi, Real radius) {
+  const std::size_t n = x[0].size();
+  std::vector<std::uint32_t> id(n);
+  for (std::size_t i = 0; i < n; ++i) id[i] = static_cast<std::uint32_t>(i);
+  const auto expected = pairs_of<Dim>(BruteForceNeighbors<Dim>(radius), x, id);
+
+  CellList<Dim> cl(lo, hi, radius);
+  PositionsView<Dim> X;
+  for (int d = 0; d < Dim; ++d) X[d] = x[d];
+  std::vector<std::uint32_t> perm;
+  cl.build(X, perm);
+  // Apply the permutation the way the particle store does.
+  std::array<std::vector<Real>, Dim> xs;
+  std::vector<std::uint32_t> ids(n);
+  for (int d = 0; d < Dim; ++d) xs[d].resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < Dim; ++d) xs[d][i] = x[d][perm[i]];
+    ids[i] = id[perm[i]];
+  }
+  std::vector<std::uint32_t> sorted_perm(perm);
+  std::sort(sorted_perm.begin(), sorted_perm.end());
+  for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(sorted_perm[i], i) << "not a permutation";
+  const auto found = pairs_of<Dim>(cl, xs, ids);
+  EXPECT_EQ(found, expected);
+  EXPECT_FALSE(expected.empty());
+}
+}  // namespace
+
+TEST(CellList, RandomPoints2D) {
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<Real> u(-0.1, 1.1);  // some beyond the grid
+  std::array<std::vector<Real>, 2> x;
+  for (int i = 0; i < 3000; ++i)
+    for (int d = 0; d < 2; ++d) x[d].push_back(u(rng));
+  check<2>(x, Vec<2>{{0, 0}}, Vec<2>{{1, 1}}, 0.037);
+}
+
+TEST(CellList, RandomPoints3D) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<Real> u(0.0, 1.0);
+  std::array<std::vector<Real>, 3> x;
+  for (int i = 0; i < 4000; ++i)
+    for (int d = 0; d < 3; ++d) x[d].push_back(u(rng) * (d == 2 ? 0.5 : 1.0));
+  check<3>(x, Vec<3>{{0, 0, 0}}, Vec<3>{{1, 1, 0.5}}, 0.08);
+}
+
+TEST(CellList, LatticeOnCellFacesAndCorners2D) {
+  // Spacing = radius/2: many points sit exactly on cell faces and many pairs
+  // are at exactly the radius (excluded on both sides, r < radius).
+  const Real radius = 0.04;
+  std::array<std::vector<Real>, 2> x;
+  for (int i = 0; i <= 50; ++i)
+    for (int j = 0; j <= 25; ++j) {
+      x[0].push_back(i * radius / 2);
+      x[1].push_back(j * radius / 2);
+    }
+  // Corner points of the tank and just outside it.
+  for (Real cx : {0.0, 1.0, -1e-12, 1.0 + 1e-12})
+    for (Real cz : {0.0, 0.5, -1e-12}) {
+      x[0].push_back(cx);
+      x[1].push_back(cz);
+    }
+  check<2>(x, Vec<2>{{0, 0}}, Vec<2>{{1, 0.5}}, radius);
+}
+
+TEST(CellList, LatticeOnCellFaces3D) {
+  const Real radius = 0.1;
+  std::array<std::vector<Real>, 3> x;
+  for (int i = 0; i <= 10; ++i)
+    for (int j = 0; j <= 10; ++j)
+      for (int k = 0; k <= 6; ++k) {
+        x[0].push_back(i * 0.05);
+        x[1].push_back(j * 0.05);
+        x[2].push_back(k * 0.05);
+      }
+  check<3>(x, Vec<3>{{0, 0, 0}}, Vec<3>{{0.5, 0.5, 0.3}}, radius);
+}
+
+TEST(ParticleStore, PermutationMovesEveryRegisteredField) {
+  Particles<2> P;
+  P.resize(4);
+  for (std::uint32_t i = 0; i < 4; ++i) {
+    P.id[i] = i;
+    P.rho[i] = 1000 + i;
+    P.x[0][i] = i;
+    P.v0[1][i] = 10.0 * i;
+    P.kind[i] = static_cast<std::uint8_t>(i % 2);
+  }
+  const std::vector<std::uint32_t> perm{3, 1, 2};  // also drops particle 0
+  P.registry.apply_permutation(perm);
+  ASSERT_EQ(P.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(P.id[i], perm[i]);
+    EXPECT_EQ(P.rho[i], 1000 + perm[i]);
+    EXPECT_EQ(P.x[0][i], perm[i]);
+    EXPECT_EQ(P.v0[1][i], 10.0 * perm[i]);
+    EXPECT_EQ(P.kind[i], perm[i] % 2);
+    EXPECT_EQ(P.acc[0].size(), 3u);
+  }
+}

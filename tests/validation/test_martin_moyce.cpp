@@ -1,0 +1,80 @@
+// Martin & Moyce (1952), n^2 = 2 column collapse: the surge front
+// Z = x_front / a against T = t sqrt(2 g / a), at the shipped resolution
+// (a/dx = 40). The front is the furthest fluid particle plus half a spacing.
+//
+// The experiment's front lags any instantaneous-release model at first,
+// because its retaining wall took time to remove. Following the usual
+// practice (the Lethe comparison of these data), the model's time is shifted
+// by the release lag dT = 0.175; the shifted front must agree within 5 % for
+// 0.8 <= T <= 2.5. The unshifted errors are printed too (about +10-15 %).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "damsph/solver/simulation.hpp"
+#include "test_util.hpp"
+
+using namespace damsph;
+
+namespace {
+std::vector<std::pair<double, double>> read_tz(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  std::string line;
+  std::getline(f, line);  // header T,Z
+  std::vector<std::pair<double, double>> v;
+  while (std::getline(f, line)) {
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream s(line);
+    double t, z;
+    if (s >> t >> z) v.emplace_back(t, z);
+  }
+  return v;
+}
+
+double interpolate(const std::vector<std::pair<double, double>>& v, double t) {
+  for (std::size_t i = 1; i < v.size(); ++i)
+    if (v[i].first >= t) {
+      const double w = (t - v[i - 1].first) / (v[i].first - v[i - 1].first);
+      return v[i - 1].second + w * (v[i].second - v[i - 1].second);
+    }
+  return v.back().second;
+}
+}  // namespace
+
+TEST(MartinMoyce, FrontWithinFivePercentUpToT2_5) {
+  const auto dir = test::source_dir();
+  auto c = read_case((dir / "cases/2d/collapse_martin_moyce.toml").string(), {"time.end=0.16"});
+  const double a = c.fluid[0].box.hi[0];
+  const double tscale = std::sqrt(2 * c.physics.gravity / a);
+  Simulation<2> sim(c);
+  std::vector<std::pair<double, double>> model{{0.0, 1.0}};
+  while (sim.time() < c.time.end - 1e-12) {
+    sim.step();
+    ASSERT_FALSE(sim.check_health().has_value());
+    const auto& P = sim.particles();
+    double xf = 0;
+    for (std::size_t i = 0; i < P.size(); ++i)
+      if (P.is_fluid(i)) xf = std::max(xf, P.x[0][i]);
+    model.emplace_back(sim.time() * tscale, (xf + 0.5 * c.particles.dx) / a);
+  }
+  const auto data = read_tz(dir / "data/validation/martin_moyce_1952/mm_n2_a2.25in_front_pysph.csv");
+  const auto lethe = read_tz(dir / "data/validation/martin_moyce_1952/mm_n2_front_lethe.csv");
+  const double lag = 0.175;
+  double worst = 0, worst_unshifted = 0;
+  for (const auto& set : {data, lethe}) {
+    for (const auto& [T, Z] : set) {
+      if (T > 2.5 || T < 0.8) continue;
+      const double zm = interpolate(model, T - lag);
+      const double err = (zm - Z) / Z;
+      const double err0 = (interpolate(model, T) - Z) / Z;
+      std::printf("T = %.3f  Z_exp = %.3f  Z_sph(T - %.3f) = %.3f  error = %+.2f %%  (unshifted %+.2f %%)\n", T, Z,
+                  lag, zm, 100 * err, 100 * err0);
+      worst = std::max(worst, std::abs(err));
+      worst_unshifted = std::max(worst_unshifted, std::abs(err0));
+      EXPECT_LT(std::abs(err), 0.05) << "T = " << T;
+    }
+  }
+  std::printf("worst front error for 0.8 <= T <= 2.5: %.2f %% with the release lag, %.2f %% without\n", 100 * worst,
+              100 * worst_unshifted);
+}
