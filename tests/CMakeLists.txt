@@ -15,7 +15,8 @@ endfunction()
 damsph_test(unit_tests unit
   unit/test_kernels.cpp unit/test_neighbours.cpp unit/test_case_file.cpp unit/test_geometry.cpp)
 damsph_test(regression_tests regression
-  regression/test_still_water.cpp regression/test_determinism.cpp regression/test_cli.cpp)
+  regression/test_still_water.cpp regression/test_determinism.cpp regression/test_cli.cpp
+  regression/test_cases.cpp)
 add_dependencies(regression_tests damsph)
 damsph_test(validation_quick_tests validation_quick validation/test_martin_moyce.cpp)
 

@@ -67,6 +67,7 @@ void run_still_water(const CaseConfig& c, double gradient_tolerance) {
     sim.step();
     ASSERT_FALSE(sim.check_health().has_value()) << "unstable at t = " << sim.time();
     if (sim.time() >= next_sample) {  // average over the last 0.5 s
+      sim.refresh_pressure();
       const auto [p0, slope] = fit_profile<Dim>(sim.particles(), c, H);
       p0_sum += p0;
       floor_sum += floor_pressure<Dim>(sim, c);

@@ -39,8 +39,8 @@ void check(std::array<std::vector<Real>, Dim> x, Vec<Dim> lo, Vec<Dim> hi, Real 
   CellList<Dim> cl(lo, hi, radius);
   PositionsView<Dim> X;
   for (int d = 0; d < Dim; ++d) X[d] = x[d];
-  std::vector<std::uint32_t> perm;
-  cl.build(X, perm);
+  std::vector<std::uint32_t> perm, cells;
+  cl.build(X, perm, cells);
   // Apply the permutation the way the particle store does.
   std::array<std::vector<Real>, Dim> xs;
   std::vector<std::uint32_t> ids(n);

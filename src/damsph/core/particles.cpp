@@ -4,18 +4,18 @@
 
 namespace damsph {
 
-void FieldRegistry::add_real(std::string name, std::string unit, std::string desc, bool output,
+void FieldRegistry::add_real(std::string name, std::string unit, std::string desc, bool output, FieldRole role,
                              std::vector<std::vector<Real>*> comps) {
-  fields_.push_back({std::move(name), std::move(unit), std::move(desc), output, std::move(comps)});
+  fields_.push_back({std::move(name), std::move(unit), std::move(desc), output, role, std::move(comps)});
 }
 void FieldRegistry::add_u32(std::string name, std::string unit, std::string desc, bool output,
                             std::vector<std::uint32_t>* comp) {
-  fields_.push_back({std::move(name), std::move(unit), std::move(desc), output,
+  fields_.push_back({std::move(name), std::move(unit), std::move(desc), output, FieldRole::State,
                      std::vector<std::vector<std::uint32_t>*>{comp}});
 }
 void FieldRegistry::add_u8(std::string name, std::string unit, std::string desc, bool output,
                            std::vector<std::uint8_t>* comp) {
-  fields_.push_back({std::move(name), std::move(unit), std::move(desc), output,
+  fields_.push_back({std::move(name), std::move(unit), std::move(desc), output, FieldRole::State,
                      std::vector<std::vector<std::uint8_t>*>{comp}});
 }
 
@@ -38,19 +38,32 @@ void permute(std::vector<T>& a, std::span<const std::uint32_t> perm, std::vector
 }
 }  // namespace
 
-void FieldRegistry::apply_permutation(std::span<const std::uint32_t> perm) {
+std::vector<Real>* FieldRegistry::scratch_for(std::size_t) {
+  for (auto& f : fields_)
+    if (f.role == FieldRole::Transient)
+      if (auto* c = std::get_if<std::vector<std::vector<Real>*>>(&f.components)) return (*c)[0];
+  return &scratch_real_;
+}
+
+void FieldRegistry::apply_permutation(std::span<const std::uint32_t> perm, bool keep_step_state,
+                                      std::vector<std::uint32_t>* u32_scratch) {
+  std::vector<Real>* scratch = scratch_for(perm.size());
+  std::vector<std::uint32_t>& s32 = u32_scratch ? *u32_scratch : scratch_u32_;
   for (auto& f : fields_) {
+    const bool carry = f.role == FieldRole::State || (f.role == FieldRole::StepState && keep_step_state);
+    if (!carry) continue;
     std::visit(
         [&](auto& comps) {
           for (auto* c : comps) {
             using T = typename std::remove_pointer_t<std::decay_t<decltype(c)>>::value_type;
-            if constexpr (std::is_same_v<T, Real>) permute(*c, perm, scratch_real_);
-            if constexpr (std::is_same_v<T, std::uint32_t>) permute(*c, perm, scratch_u32_);
+            if constexpr (std::is_same_v<T, Real>) permute(*c, perm, *scratch);
+            if constexpr (std::is_same_v<T, std::uint32_t>) permute(*c, perm, s32);
             if constexpr (std::is_same_v<T, std::uint8_t>) permute(*c, perm, scratch_u8_);
           }
         },
         f.components);
   }
+  resize(perm.size());  // fields not carried, and the scratch lender
 }
 
 void FieldRegistry::resize(std::size_t n) {
@@ -69,19 +82,20 @@ Particles<Dim>::Particles() {
     for (auto& c : a) r.push_back(&c);
     return r;
   };
-  registry.add_real("position", "m", "particle position", false, comps(x));
-  registry.add_real("velocity", "m/s", "particle velocity", true, comps(v));
-  registry.add_real("density", "kg/m^3", "particle density", true, {&rho});
-  registry.add_real("pressure", "Pa", "pressure from the equation of state", true, {&p});
+  using R = FieldRole;
+  registry.add_real("position", "m", "particle position", false, R::State, comps(x));
+  registry.add_real("velocity", "m/s", "particle velocity", true, R::State, comps(v));
+  registry.add_real("density", "kg/m^3", "particle density", true, R::State, {&rho});
+  registry.add_real("pressure", "Pa", "pressure from the equation of state", true, R::Transient, {&p});
   registry.add_u8("kind", "", "0 fluid, 1 boundary", true, &kind);
   registry.add_u32("id", "", "particle id, stable over the run", true, &id);
-  registry.add_real("acceleration", "m/s^2", "dv/dt from the last force evaluation", false,
+  registry.add_real("acceleration", "m/s^2", "dv/dt from the last force evaluation", false, R::Transient,
                     comps(acc));
-  registry.add_real("drho_dt", "kg/m^3/s", "continuity rate", false, {&drho});
-  registry.add_real("xsph", "m/s", "XSPH velocity correction", false, comps(xsph));
-  registry.add_real("position_n", "m", "position at step start", false, comps(x0));
-  registry.add_real("velocity_n", "m/s", "velocity at step start", false, comps(v0));
-  registry.add_real("density_n", "kg/m^3", "density at step start", false, {&rho0});
+  registry.add_real("drho_dt", "kg/m^3/s", "continuity rate", false, R::Transient, {&drho});
+  registry.add_real("xsph", "m/s", "XSPH velocity correction", false, R::Transient, comps(xsph));
+  registry.add_real("position_n", "m", "position at step start", false, R::StepState, comps(x0));
+  registry.add_real("velocity_n", "m/s", "velocity at step start", false, R::StepState, comps(v0));
+  registry.add_real("density_n", "kg/m^3", "density at step start", false, R::StepState, {&rho0});
 }
 
 template <int Dim>
@@ -94,7 +108,7 @@ std::size_t Particles<Dim>::bytes() const {
             b += c->capacity() * sizeof(typename std::decay_t<decltype(*c)>::value_type);
         },
         f.components);
-  return b;
+  return b + registry.scratch_bytes();
 }
 
 template struct Particles<2>;

@@ -16,11 +16,21 @@
 
 namespace damsph {
 
+// How a field's values live across a reorder (sort by cell, removal):
+//   State      always carried along (positions, velocities, densities, ids);
+//   StepState  only needed inside a time step (the state at its start);
+//              carried when a sort happens mid-step;
+//   Transient  recomputed after every sort before it is read (rates,
+//              pressure); never carried, and lends its storage as the
+//              scratch buffer of the reorder.
+enum class FieldRole { State, StepState, Transient };
+
 struct FieldInfo {
   std::string name;         // output name, e.g. "velocity"
   std::string unit;         // SI unit, e.g. "m/s"
   std::string description;  // one line
   bool output = false;      // written to VTU frames
+  FieldRole role = FieldRole::State;
   // One pointer per component; all components share the type.
   std::variant<std::vector<std::vector<Real>*>, std::vector<std::vector<std::uint32_t>*>,
                std::vector<std::vector<std::uint8_t>*>>
@@ -29,7 +39,7 @@ struct FieldInfo {
 
 class FieldRegistry {
  public:
-  void add_real(std::string name, std::string unit, std::string desc, bool output,
+  void add_real(std::string name, std::string unit, std::string desc, bool output, FieldRole role,
                 std::vector<std::vector<Real>*> comps);
   void add_u32(std::string name, std::string unit, std::string desc, bool output,
                std::vector<std::uint32_t>* comp);
@@ -39,14 +49,24 @@ class FieldRegistry {
   const std::vector<FieldInfo>& fields() const { return fields_; }
   const FieldInfo* find(const std::string& name) const;
 
-  // new[i] = old[perm[i]] for every registered array.
-  void apply_permutation(std::span<const std::uint32_t> perm);
+  // new[i] = old[perm[i]] for the State fields (and the StepState fields
+  // when keep_step_state); the others are only resized. A permutation
+  // shorter than the arrays removes the particles it does not list.
+  // `u32_scratch` lends a buffer for the integer fields (the caller's
+  // cell-index array, dead by then), so no extra per-particle array is kept.
+  void apply_permutation(std::span<const std::uint32_t> perm, bool keep_step_state = true,
+                         std::vector<std::uint32_t>* u32_scratch = nullptr);
+  std::size_t scratch_bytes() const {
+    return scratch_real_.capacity() * sizeof(Real) + scratch_u32_.capacity() * 4 + scratch_u8_.capacity();
+  }
   // Resize every registered array (new entries value-initialised).
   void resize(std::size_t n);
 
  private:
+  std::vector<Real>* scratch_for(std::size_t n);
+
   std::vector<FieldInfo> fields_;
-  std::vector<Real> scratch_real_;
+  std::vector<Real> scratch_real_;  // used only when no Transient Real field exists
   std::vector<std::uint32_t> scratch_u32_;
   std::vector<std::uint8_t> scratch_u8_;
 };
@@ -74,8 +94,9 @@ struct Particles {
   VecArray xsph;   // XSPH velocity correction, m/s
   Array drho;      // drho/dt, kg/m^3/s
 
-  // Derived per-particle quantity, refreshed before each force evaluation.
-  Array p;  // pressure, Pa
+  // Pressure from the equation of state: refreshed by every force evaluation
+  // (Simulation::refresh_pressure() brings it up to date for output).
+  Array p;  // Pa
 
   Real mass = 0;  // every particle carries the same mass, kg
 
@@ -100,7 +121,7 @@ struct Particles {
   }
   bool is_fluid(std::size_t i) const { return kind[i] == static_cast<std::uint8_t>(Kind::Fluid); }
 
-  // Bytes held by the registered arrays (capacity), for memory reports.
+  // Bytes held by the registered arrays and the reorder scratch (capacity).
   std::size_t bytes() const;
 };
 

@@ -23,9 +23,15 @@ class PredictorCorrector {
 
   template <int Dim>
   void save_state(Particles<Dim>& P) const {
-    P.x0 = P.x;
-    P.v0 = P.v;
-    P.rho0 = P.rho;
+    const std::size_t n = P.size();
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int d = 0; d < Dim; ++d) {
+        P.x0[d][i] = P.x[d][i];
+        P.v0[d][i] = P.v[d][i];
+      }
+      P.rho0[i] = P.rho[i];
+    }
   }
 
   // phi = phi^n + factor * dt * F, with F the rates now in P.

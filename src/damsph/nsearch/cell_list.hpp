@@ -9,6 +9,7 @@
 #pragma once
 
 #include <algorithm>
+#include <stdexcept>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -50,15 +51,24 @@ class CellList {
     return static_cast<std::size_t>(c);
   }
 
-  // Bins the particles; `perm` receives new-to-old indices (sorted[i] = old[perm[i]]).
-  void build(const PositionsView<Dim>& x, std::vector<std::uint32_t>& perm) {
+  // Bins the particles; `perm` receives new-to-old indices (sorted[i] =
+  // old[perm[i]]). `cell` is work space for the cell of each particle
+  // (computed in parallel; the counting sort itself is serial and cheap).
+  void build(const PositionsView<Dim>& x, std::vector<std::uint32_t>& perm, std::vector<std::uint32_t>& cell) {
+    if (cell_count() >= (std::size_t{1} << 32) - 1) throw std::length_error("cell grid too large");
     const std::size_t n = x[0].size();
+    cell.resize(n);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) cell[i] = static_cast<std::uint32_t>(cell_of(x, i));
     std::fill(cell_start_.begin(), cell_start_.end(), 0);
-    for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of(x, i) + 1];
+    for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell[i] + 1];
     for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
     perm.resize(n);
-    fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) perm[fill_[cell_of(x, i)]++] = static_cast<std::uint32_t>(i);
+    // Scatter with cell_start[c] as the fill cursor of cell c, then shift
+    // the cursors back to starts: no second array per cell.
+    for (std::size_t i = 0; i < n; ++i) perm[cell_start_[cell[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t c = cell_start_.size() - 1; c > 0; --c) cell_start_[c] = cell_start_[c - 1];
+    cell_start_[0] = 0;
   }
 
   // Calls f(j, dx, r2) for every particle j != i with |x_i - x_j|^2 < radius^2,
@@ -102,7 +112,7 @@ class CellList {
   }
 
   std::size_t bytes() const {
-    return (cell_start_.capacity() + fill_.capacity()) * sizeof(std::uint32_t);
+    return cell_start_.capacity() * sizeof(std::uint32_t);
   }
 
  private:
@@ -110,7 +120,6 @@ class CellList {
   Real radius_, inv_cell_;
   std::array<std::int64_t, Dim> n_{}, stride_{};
   std::vector<std::uint32_t> cell_start_;
-  std::vector<std::uint32_t> fill_;
 };
 
 // O(N^2) twin of CellList with the same query, for tests and debugging.

@@ -55,7 +55,9 @@ RateLimits compute_rates(Particles<Dim>& P, const Neighbors& nb, const Kernel& k
   Real dtf = std::numeric_limits<Real>::infinity();
   Real dtcv = std::numeric_limits<Real>::infinity();
 
-#pragma omp parallel for schedule(static) reduction(min : dtf, dtcv)
+  // Dynamic chunks: wall particles are cheap and cluster in index ranges.
+  // Each particle's sums do not depend on which thread computes them.
+#pragma omp parallel for schedule(dynamic, 256) reduction(min : dtf, dtcv)
   for (std::size_t i = 0; i < n; ++i) {
     const bool fluid_a = P.kind[i] == fluid;
     const Vec<Dim> va = P.vel(i);

@@ -147,6 +147,7 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt) {
   Real last_frame_time = -1;
   auto write_frame = [&] {
     const std::string name = fmt::format("frames/frame_{:05d}.vtu", frame++);
+    sim.refresh_pressure();
     write_file_atomic(opt.out / name, vtu_document<Dim>(sim.particles(), sim.time()));
     pvd.add(sim.time(), name);
     last_frame_time = sim.time();

@@ -48,18 +48,30 @@ std::size_t Simulation<Dim>::fluid_count() const {
 template <int Dim>
 double Simulation<Dim>::bytes_per_particle() const {
   const double n = static_cast<double>(std::max<std::size_t>(1, P_->size()));
-  return (static_cast<double>(P_->bytes()) + static_cast<double>(cells_.bytes() + perm_.capacity() * 4)) / n +
-         8.0;  // the registry's scratch array used while permuting
+  const auto search = cells_.bytes() + (perm_.capacity() + cell_scratch_.capacity()) * sizeof(std::uint32_t);
+  return (static_cast<double>(P_->bytes()) + static_cast<double>(search)) / n;
+}
+
+// Sort by cell before every evaluation: neighbours become contiguous in
+// memory and the cell ranges stay exact after particles move.
+template <int Dim>
+void Simulation<Dim>::sort_by_cell(bool keep_step_state) {
+  PositionsView<Dim> X;
+  for (int d = 0; d < Dim; ++d) X[d] = P_->x[d];
+  cells_.build(X, perm_, cell_scratch_);
+  P_->registry.apply_permutation(perm_, keep_step_state, &cell_scratch_);
 }
 
 template <int Dim>
-RateLimits Simulation<Dim>::evaluate_rates() {
-  // Sort by cell before every evaluation: neighbours become contiguous in
-  // memory and the cell ranges stay exact after particles move.
-  PositionsView<Dim> X;
-  for (int d = 0; d < Dim; ++d) X[d] = P_->x[d];
-  cells_.build(X, perm_);
-  P_->registry.apply_permutation(perm_);
+void Simulation<Dim>::refresh_pressure() {
+  auto& P = *P_;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < P.size(); ++i) P.p[i] = eos_.pressure(P.rho[i]);
+}
+
+template <int Dim>
+RateLimits Simulation<Dim>::evaluate_rates(bool keep_step_state) {
+  sort_by_cell(keep_step_state);
   ++evaluations_;
   return std::visit(
       [&](const auto& kernel, const auto& visc) {
@@ -70,10 +82,8 @@ RateLimits Simulation<Dim>::evaluate_rates() {
 
 template <int Dim>
 std::vector<Vec<Dim>> Simulation<Dim>::boundary_forces() {
-  PositionsView<Dim> X;
-  for (int d = 0; d < Dim; ++d) X[d] = P_->x[d];
-  cells_.build(X, perm_);
-  P_->registry.apply_permutation(perm_);
+  sort_by_cell(true);
+  refresh_pressure();
   return std::visit(
       [&](const auto& kernel, const auto& visc) { return damsph::boundary_forces<Dim>(*P_, cells_, kernel, visc, eos_); },
       kernel_, viscosity_);
@@ -95,9 +105,9 @@ Real Simulation<Dim>::choose_dt(const RateLimits& l, DtLimit& which) const {
 template <int Dim>
 StepInfo Simulation<Dim>::step() {
   StepInfo info;
-  const RateLimits limits = evaluate_rates();
+  const RateLimits limits = evaluate_rates(/*keep_step_state=*/false);
   info.dt = choose_dt(limits, info.limit);
-  integrator_.step(*P_, info.dt, [&] { evaluate_rates(); });
+  integrator_.step(*P_, info.dt, [&] { evaluate_rates(/*keep_step_state=*/true); });
   time_ += info.dt;
   ++steps_;
   return info;

@@ -65,8 +65,11 @@ class Simulation {
   // out of bounds and too many particles lost through closed walls.
   std::optional<Instability> check_health();
 
-  // Re-evaluates the rates at the current state (public for tests).
-  RateLimits evaluate_rates();
+  // Sorts by cell and re-evaluates the rates at the current state (public
+  // for tests). keep_step_state = false when the step's saved state is dead.
+  RateLimits evaluate_rates(bool keep_step_state = true);
+  // Brings the pressure field up to date with the densities (for output).
+  void refresh_pressure();
 
   // Force of the fluid on every boundary particle (zero for fluid), N (N/m in 2D).
   std::vector<Vec<Dim>> boundary_forces();
@@ -82,7 +85,9 @@ class Simulation {
   PredictorCorrector integrator_;
   Box domain_;
   CellList<Dim> cells_;
-  std::vector<std::uint32_t> perm_;
+  void sort_by_cell(bool keep_step_state);
+
+  std::vector<std::uint32_t> perm_, cell_scratch_;
   RateParams rate_params_;
   Real time_ = 0;
   long steps_ = 0;
