@@ -19,6 +19,9 @@ damsph_test(regression_tests regression
   regression/test_cases.cpp)
 add_dependencies(regression_tests damsph)
 damsph_test(validation_quick_tests validation_quick validation/test_martin_moyce.cpp)
+# Full validation (finer resolutions, on demand: scripts/validate-full.sh).
+damsph_test(validation_full_tests validation_full validation/test_martin_moyce.cpp)
+target_compile_definitions(validation_full_tests PRIVATE DAMSPH_FULL_VALIDATION=1)
 
 # Reading frames back as ParaView would (VTK's own reader), in Debian's Python.
 find_program(DAMSPH_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)

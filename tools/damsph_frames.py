@@ -37,14 +37,14 @@ def read_frame(path):
 
 
 def depth_profile(frame, case, bin_width=None):
-    """Water depth along x from the fluid volume in each x bin:
+    """Water depth along x from the fluid volume in each x bin (4 dx wide by default):
     depth = (particles in bin) * dx^D / (bin width * flume width).
     Volume-based, so stray droplets barely change it."""
     dim = case["case"]["dimension"]
     dx = case["particles"]["dx"]
     lo, hi = case["tank"]["min"], case["tank"]["max"]
     width = 1.0 if dim == 2 else hi[1] - lo[1]
-    bw = bin_width or 2 * dx
+    bw = bin_width or 4 * dx
     fluid = frame["kind"] == 0
     x = frame["points"][fluid, 0]
     edges = np.arange(lo[0], hi[0] + bw, bw)

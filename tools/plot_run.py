@@ -75,7 +75,7 @@ def main():
     ax.set_ylabel("water depth (m)")
     ax.set_xlim(lo[0], hi[0])
     ax.legend(fontsize=7, ncol=2)
-    ax.set_title("water depth from the fluid volume per 2dx bin", fontsize=9)
+    ax.set_title("water depth from the fluid volume per 4 dx bin", fontsize=9)
     out = a.out or os.path.join(a.run, "free_surface.png")
     fig.savefig(out, dpi=110)
     print(f"wrote {out}")

@@ -42,9 +42,24 @@ double interpolate(const std::vector<std::pair<double, double>>& v, double t) {
 }
 }  // namespace
 
-TEST(MartinMoyce, FrontWithinFivePercentUpToT2_5) {
+// The quick tier runs the shipped a/dx = 40 with a 5 % bound. The full tier
+// (label validation_full) doubles the resolution: the front then runs a
+// little further ahead of the experiment (5.9 % at a/dx = 80), because less
+// numerical dissipation is left to stand in for the experiment's gate and
+// friction; its bound is 7.5 %.
+#ifndef DAMSPH_FULL_VALIDATION
+#define MM_TEST_NAME FrontWithinFivePercentUpToT2_5
+constexpr double kRefine = 1, kBound = 0.05;
+#else
+#define MM_TEST_NAME FrontWithinSevenAndAHalfPercentAtTwiceTheResolution
+constexpr double kRefine = 2, kBound = 0.075;
+#endif
+
+TEST(MartinMoyce, MM_TEST_NAME) {
   const auto dir = test::source_dir();
-  auto c = read_case((dir / "cases/2d/collapse_martin_moyce.toml").string(), {"time.end=0.16"});
+  auto c0 = read_case((dir / "cases/2d/collapse_martin_moyce.toml").string());
+  auto c = read_case((dir / "cases/2d/collapse_martin_moyce.toml").string(),
+                     {"time.end=0.16", "particles.dx=" + std::to_string(c0.particles.dx / kRefine)});
   const double a = c.fluid[0].box.hi[0];
   const double tscale = std::sqrt(2 * c.physics.gravity / a);
   Simulation<2> sim(c);
@@ -72,7 +87,7 @@ TEST(MartinMoyce, FrontWithinFivePercentUpToT2_5) {
                   lag, zm, 100 * err, 100 * err0);
       worst = std::max(worst, std::abs(err));
       worst_unshifted = std::max(worst_unshifted, std::abs(err0));
-      EXPECT_LT(std::abs(err), 0.05) << "T = " << T;
+      EXPECT_LT(std::abs(err), kBound) << "T = " << T;
     }
   }
   std::printf("worst front error for 0.8 <= T <= 2.5: %.2f %% with the release lag, %.2f %% without\n", 100 * worst,

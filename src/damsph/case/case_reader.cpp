@@ -221,30 +221,34 @@ void apply_override(toml::table& root, const std::string& spec) {
     try {
       parsed = toml::parse("v = \"" + value + "\"", where);
     } catch (const toml::parse_error& e) {
-      throw CaseError("--set", 0, key, fmt::format("cannot parse value '{}'", value));
+      throw CaseError(where, 0, key, fmt::format("cannot parse value '{}'", value));
     }
   }
   const auto parts = split_key(key);
-  if (parts.empty()) throw CaseError("--set", 0, key, "empty key");
+  if (parts.empty()) throw CaseError(where, 0, key, "empty key");
   toml::node* cur = &root;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     const std::string& p = parts[i];
     if (p.front() == '[') {
       auto* arr = cur->as_array();
-      const auto idx = static_cast<std::size_t>(std::stoul(p.substr(1, p.size() - 2)));
+      const std::string digits = p.substr(1, p.size() - 2);
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
+        throw CaseError(where, 0, key, fmt::format("index {} is not a whole number", p));
+      const auto idx = static_cast<std::size_t>(std::stoul(digits));
       if (!arr || idx >= arr->size())
-        throw CaseError("--set", 0, key, fmt::format("no element {} to override", p));
+        throw CaseError(where, 0, key, fmt::format("no element {} to override", p));
       cur = arr->get(idx);
     } else {
       auto* tbl = cur->as_table();
-      if (!tbl) throw CaseError("--set", 0, key, fmt::format("'{}' is not a table", p));
+      if (!tbl)
+        throw CaseError(where, 0, key, fmt::format("cannot descend into '{}': its parent is not a table", p));
       if (!tbl->contains(p)) tbl->insert(p, toml::table{});
       cur = tbl->get(p);
     }
   }
   auto* tbl = cur->as_table();
   const std::string& last = parts.back();
-  if (!tbl || last.front() == '[') throw CaseError("--set", 0, key, "the key must end in a table entry");
+  if (!tbl || last.front() == '[') throw CaseError(where, 0, key, "the key must end in a table entry");
   tbl->insert_or_assign(last, *parsed.get("v"));
 }
 

@@ -21,6 +21,7 @@
 #include <limits>
 
 #include "damsph/core/particles.hpp"
+#include "damsph/nsearch/cell_list.hpp"
 #include "damsph/physics/eos.hpp"
 #include "damsph/physics/pair.hpp"
 

@@ -70,6 +70,8 @@ std::string summary_json(const CaseConfig& c, const RunSummary& s) {
   j += fmt::format("  \"particle_force_evaluations_per_second\": {},\n", json_number(fe));
   j += fmt::format("  \"bytes_per_particle\": {},\n", json_number(s.bytes_per_particle));
   j += fmt::format("  \"relative_mass_change\": {},\n", json_number(s.relative_mass_change));
+  j += fmt::format("  \"outflow_particles\": {},\n", s.outflow);
+  j += fmt::format("  \"leaked_particles\": {},\n", s.leaked);
   j += fmt::format("  \"status\": {},\n", json_string(s.status));
   j += fmt::format("  \"reason\": {}\n", json_string(s.reason));
   return j + "}\n";
@@ -206,6 +208,8 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt) {
   const auto e1 = energies(sim);
   s.relative_mass_change = e0.mass > 0 ? (e1.mass - e0.mass) / e0.mass : 0;
   s.bytes_per_particle = sim.bytes_per_particle();
+  s.outflow = sim.outflow_count();
+  s.leaked = sim.leaked_count();
   if (bad) {
     s.status = "unstable";
     s.reason = fmt::format("at t = {:.6g} s, step {}, particle {}: {}", bad->time, bad->step, bad->particle_id,

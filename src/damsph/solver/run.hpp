@@ -26,6 +26,8 @@ struct RunSummary {
   double wall_seconds = 0;
   int threads = 1;
   std::size_t fluid_particles = 0, boundary_particles = 0;
+  std::size_t outflow = 0;  // fluid particles removed through open sides
+  std::size_t leaked = 0;   // fluid particles removed through closed walls
   double relative_mass_change = 0;
   double bytes_per_particle = 0;
 };
