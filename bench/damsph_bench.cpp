@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
     for (int t : threads) {
       const Row r = measure(s.dim, s.n, s.steps, t, h_over_dx, repeats);
       const double ps = static_cast<double>(r.particles) * r.steps / r.wall;
-      const double fe = ps * PredictorCorrector::evaluations_per_step;
+      const double fe = ps * 2;  // predictor-corrector: two evaluations per step
       if (t == threads.front()) base = fe;
       std::printf("%3d %10zu %6d %7d %9.3f %14.4g %16.4g %10.1f %10.1f %8.2f\n", r.dim, r.particles, r.steps, t,
                   r.wall, ps, fe, r.bytes, 1e9 * t / fe, fe / base);

@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "damsph/kernels/wendland.hpp"
+#include "damsph/kernels/kernels.hpp"
 #include "damsph/nsearch/cell_list.hpp"
 
 using namespace damsph;

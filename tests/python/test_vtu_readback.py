@@ -72,8 +72,8 @@ for dim, lo, hi, fhi, dx in [(2, [0.0, 0.0], [0.4, 0.2], [0.1, 0.1], 0.01),
         check(np.all(first["velocity"][fluid] == 0.0), f"{dim}D: fluid starts at rest")
         last = dfr.read_frame(frames[-1][1])
         check(np.abs(last["velocity"]).max() > 0.01, f"{dim}D: water moves by the last frame")
-        rows = np.loadtxt(os.path.join(out, "series.csv"), delimiter=",", skiprows=1, usecols=range(10))
-        check(abs(rows[-1, 9] - np.linalg.norm(last["velocity"][last["kind"] == 0], axis=1).max()) < 1e-5,
+        rows = np.loadtxt(os.path.join(out, "series.csv"), delimiter=",", skiprows=1, usecols=range(12))
+        check(abs(rows[-1, 11] - np.linalg.norm(last["velocity"][last["kind"] == 0], axis=1).max()) < 1e-5,
               f"{dim}D: series max_speed equals the last frame's")
 
 print(f"{0 if failures else 1} passed, {failures} failed")

@@ -1,21 +1,27 @@
-// Kernel properties: normalisation in 2D and 3D, compact support,
-// positivity, gradient consistent with W, zeroth and first moments.
+// Kernel properties, for every kernel in 2D and 3D: normalisation,
+// compact support, positivity, gradient consistent with W, zeroth and first
+// moments on a lattice.
 #include <gtest/gtest.h>
 
-#include "damsph/kernels/wendland.hpp"
+#include <string>
+
+#include "damsph/kernels/kernels.hpp"
 
 using namespace damsph;
 
 
-template <int D>
-struct WendlandD : Wendland<D> {
+// Every kernel in both dimensions.
+template <class K, int D>
+struct InDim : K {
   static constexpr int dimension = D;
-  using Wendland<D>::Wendland;
+  using K::K;
 };
 
 template <class T>
 class KernelTest : public ::testing::Test {};
-using Kernels = ::testing::Types<WendlandD<2>, WendlandD<3>>;
+using Kernels = ::testing::Types<InDim<Wendland<2>, 2>, InDim<Wendland<3>, 3>, InDim<CubicSpline<2>, 2>,
+                                 InDim<CubicSpline<3>, 3>, InDim<Quadratic<2>, 2>, InDim<Quadratic<3>, 3>,
+                                 InDim<Gaussian<2>, 2>, InDim<Gaussian<3>, 3>>;
 TYPED_TEST_SUITE(KernelTest, Kernels);
 
 // Radial quadrature of W over the support: 2 pi int W r dr (2D), 4 pi int W r^2 dr (3D).
@@ -60,10 +66,18 @@ TYPED_TEST(KernelTest, LatticeMomentsAreExactEnough) {
           for (int b = 0; b < D; ++b) moment[a][b] += dxv[a] * F * dxv[b] * V;
         }
       }
+  // The first moment of the continuous kernel is -I plus a surface term
+  // W(2h) |ball of radius 2h| I that only the cut Gaussian has.
+  const double R = k.support();
+  const double ball = D == 2 ? pi * R * R : 4.0 / 3.0 * pi * R * R * R;
+  const double diag = -1.0 + k.W(R * (1 - 1e-12)) * ball;
+  // The quadratic kernel's cusp at q = 0 and the Gaussian's jump at the cut
+  // make their lattice sums coarser.
+  const bool cusp = std::string(TypeParam::name) == "quadratic" || std::string(TypeParam::name) == "gaussian";
   EXPECT_NEAR(sumW, 1.0, 5e-3);
   for (int a = 0; a < D; ++a) {
-    EXPECT_NEAR(grad[a] * h, 0.0, 1e-2);
-    for (int b = 0; b < D; ++b) EXPECT_NEAR(moment[a][b], a == b ? -1.0 : 0.0, 5e-3);
+    EXPECT_NEAR(grad[a] * h, 0.0, cusp ? 5e-2 : 1e-2);
+    for (int b = 0; b < D; ++b) EXPECT_NEAR(moment[a][b], a == b ? diag : 0.0, cusp ? 1.5e-2 : 5e-3);
   }
 }
 
@@ -78,7 +92,9 @@ TYPED_TEST(KernelTest, CompactSupportAndPositive) {
   EXPECT_EQ(k.W(k.support()), 0.0);
   EXPECT_EQ(k.W(1.5 * k.support()), 0.0);
   EXPECT_EQ(k.grad_factor(k.support()), 0.0);
-  EXPECT_NEAR(k.W(0.999999 * k.support()) / k.W(0.0), 0.0, 1e-12);  // continuous at the edge
+  // Continuous at the edge, except the cut Gaussian (e^-4 of its peak).
+  const double edge = std::string(TypeParam::name) == "gaussian" ? std::exp(-4.0) : 0.0;
+  EXPECT_NEAR(k.W(0.999999 * k.support()) / k.W(0.0), edge, 1e-5);
 }
 
 TYPED_TEST(KernelTest, GradientMatchesFiniteDifference) {
@@ -88,6 +104,16 @@ TYPED_TEST(KernelTest, GradientMatchesFiniteDifference) {
     const double fd = (k.W(r + e) - k.W(r - e)) / (2 * e);
     EXPECT_NEAR(k.dW_dr(r), fd, 1e-6 * std::abs(k.W(0.0)) / k.h());
   }
+}
+
+TEST(Kernels, PublishedConstants) {
+  EXPECT_DOUBLE_EQ(CubicSpline<2>::normalisation_q(), 10.0 / (7.0 * pi));
+  EXPECT_DOUBLE_EQ(CubicSpline<3>::normalisation_q(), 1.0 / pi);
+  EXPECT_DOUBLE_EQ(Quadratic<2>::normalisation_q(), 2.0 / pi);
+  EXPECT_DOUBLE_EQ(Quadratic<3>::normalisation_q(), 5.0 / (4.0 * pi));
+  // The cut Gaussian is renormalised: 1.8 % (2D) and 4.8 % (3D) above 1/pi^(D/2).
+  EXPECT_NEAR(Gaussian<2>::normalisation_q() * pi, 1.0 / (1 - std::exp(-4.0)), 1e-12);
+  EXPECT_GT(Gaussian<3>::normalisation_q() * std::pow(pi, 1.5), 1.04);
 }
 
 TEST(Wendland, ThreeDimensionalConstantIsTwentyOneOverSixteenPi) {

@@ -53,14 +53,31 @@ struct FluidBlock {
 };
 
 enum class Lattice { Cartesian, Staggered };
-enum class IntegratorKind { PredictorCorrector };
-enum class KernelKind { Wendland };
-enum class ViscosityKind { Artificial };
+enum class IntegratorKind { PredictorCorrector, Symplectic, Verlet, Beeman };
+enum class KernelKind { Wendland, CubicSpline, Quadratic, Gaussian };
+enum class ViscosityKind { Artificial, Laminar, LaminarSps };
+enum class DiffusionKind { None, MolteniColagrossi, Fourtakas };
 enum class BoundaryKind { Dynamic };
+
+// Case-file names of the choices (also used in the resolved case).
+const char* name_of(Lattice);
+const char* name_of(IntegratorKind);
+const char* name_of(KernelKind);
+const char* name_of(ViscosityKind);
+const char* name_of(DiffusionKind);
+const char* name_of(BoundaryKind);
 
 struct ViscosityConfig {
   ViscosityKind model = ViscosityKind::Artificial;
-  Real alpha = 0.1;  // artificial viscosity coefficient, -
+  Real alpha = 0.1;      // artificial viscosity coefficient, -
+  Real nu0 = 0.893e-6;   // kinematic viscosity (laminar, laminar_sps), m^2/s
+  Real cs = 0.12;        // Smagorinsky constant (laminar_sps), -
+  Real ci = 0.0066;      // isotropic SPS constant (laminar_sps), -
+};
+
+struct DiffusionConfig {
+  DiffusionKind model = DiffusionKind::None;
+  Real delta = 0.1;      // delta-SPH coefficient, -
 };
 
 struct PhysicsConfig {
@@ -72,6 +89,7 @@ struct PhysicsConfig {
   Real xsph_epsilon = 0.5;   // XSPH coefficient
   KernelKind kernel = KernelKind::Wendland;
   ViscosityConfig viscosity;
+  DiffusionConfig density_diffusion;
 };
 
 struct ParticlesConfig {
@@ -89,6 +107,7 @@ struct TimeConfig {
   Real end = 1;              // s
   Real cfl = 0.2;
   IntegratorKind integrator = IntegratorKind::PredictorCorrector;
+  int verlet_euler_every = 50;  // Verlet: one Euler step every this many steps
   long max_steps = 0;        // 0 = no limit
 };
 

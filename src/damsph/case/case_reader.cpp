@@ -14,7 +14,53 @@
 #include "damsph/case/case_config.hpp"
 
 namespace damsph {
+
+const char* name_of(Lattice v) { return v == Lattice::Cartesian ? "cartesian" : "staggered"; }
+const char* name_of(IntegratorKind v) {
+  switch (v) {
+    case IntegratorKind::PredictorCorrector: return "predictor_corrector";
+    case IntegratorKind::Symplectic: return "symplectic";
+    case IntegratorKind::Verlet: return "verlet";
+    case IntegratorKind::Beeman: return "beeman";
+  }
+  return "?";
+}
+const char* name_of(KernelKind v) {
+  switch (v) {
+    case KernelKind::Wendland: return "wendland";
+    case KernelKind::CubicSpline: return "cubic_spline";
+    case KernelKind::Quadratic: return "quadratic";
+    case KernelKind::Gaussian: return "gaussian";
+  }
+  return "?";
+}
+const char* name_of(ViscosityKind v) {
+  switch (v) {
+    case ViscosityKind::Artificial: return "artificial";
+    case ViscosityKind::Laminar: return "laminar";
+    case ViscosityKind::LaminarSps: return "laminar_sps";
+  }
+  return "?";
+}
+const char* name_of(DiffusionKind v) {
+  switch (v) {
+    case DiffusionKind::None: return "none";
+    case DiffusionKind::MolteniColagrossi: return "molteni_colagrossi";
+    case DiffusionKind::Fourtakas: return "fourtakas";
+  }
+  return "?";
+}
+const char* name_of(BoundaryKind) { return "dynamic"; }
+
 namespace {
+
+// Every value of an option enum, for choice().
+template <class E>
+std::vector<std::pair<std::string, E>> choices(std::initializer_list<E> all) {
+  std::vector<std::pair<std::string, E>> out;
+  for (E e : all) out.emplace_back(name_of(e), e);
+  return out;
+}
 
 std::string source_file(const toml::node& n, const std::string& fallback) {
   const auto& p = n.source().path;
@@ -357,8 +403,8 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
   Real min_extent = 1e300;
   for (int d = 0; d < dim; ++d) min_extent = std::min(min_extent, tank.hi[d] - tank.lo[d]);
   c.particles.dx = ps->real("dx", std::nullopt, 0, min_extent / 4, true);
-  c.particles.lattice = ps->choice<Lattice>("lattice", Lattice::Cartesian,
-                                            {{"cartesian", Lattice::Cartesian}, {"staggered", Lattice::Staggered}});
+  c.particles.lattice =
+      ps->choice<Lattice>("lattice", Lattice::Cartesian, choices({Lattice::Cartesian, Lattice::Staggered}));
   c.particles.h_over_dx = ps->real("h_over_dx", 1.3, 0.5, 3.0);
   ps->finish();
   {
@@ -368,7 +414,7 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
   }
 
   if (auto bs = top.sub("boundary")) {
-    c.boundary.model = bs->choice<BoundaryKind>("model", BoundaryKind::Dynamic, {{"dynamic", BoundaryKind::Dynamic}});
+    c.boundary.model = bs->choice<BoundaryKind>("model", BoundaryKind::Dynamic, choices({BoundaryKind::Dynamic}));
     c.boundary.layers = static_cast<int>(bs->integer("layers", 2, 1, 8));
     bs->finish();
   }
@@ -383,13 +429,29 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
     ph.c0 = phs->real("c0", 0.0, 0, 1e5);
     ph.c0_coefficient = phs->real("c0_coefficient", 0.0, 0, 1000);
     ph.xsph_epsilon = phs->real("xsph", 0.5, 0, 1);
-    ph.kernel = phs->choice<KernelKind>("kernel", KernelKind::Wendland, {{"wendland", KernelKind::Wendland}});
+    ph.kernel = phs->choice<KernelKind>(
+        "kernel", KernelKind::Wendland,
+        choices({KernelKind::Wendland, KernelKind::CubicSpline, KernelKind::Quadratic, KernelKind::Gaussian}));
     if (phs->has("viscosity")) {
       auto vs = phs->sub("viscosity");
-      ph.viscosity.model = vs->choice<ViscosityKind>("model", ViscosityKind::Artificial,
-                                                     {{"artificial", ViscosityKind::Artificial}});
-      ph.viscosity.alpha = vs->real("alpha", 0.1, 0, 10);
+      auto& v = ph.viscosity;
+      v.model = vs->choice<ViscosityKind>(
+          "model", ViscosityKind::Artificial,
+          choices({ViscosityKind::Artificial, ViscosityKind::Laminar, ViscosityKind::LaminarSps}));
+      v.alpha = vs->real("alpha", 0.1, 0, 10);
+      v.nu0 = vs->real("nu0", 0.893e-6, 0, 10);
+      v.cs = vs->real("cs", 0.12, 0, 1);
+      v.ci = vs->real("ci", 0.0066, 0, 1);
       vs->finish();
+    }
+    if (phs->has("density_diffusion")) {
+      auto ds = phs->sub("density_diffusion");
+      auto& dd = ph.density_diffusion;
+      dd.model = ds->choice<DiffusionKind>(
+          "model", DiffusionKind::None,
+          choices({DiffusionKind::None, DiffusionKind::MolteniColagrossi, DiffusionKind::Fourtakas}));
+      dd.delta = ds->real("delta", 0.1, 0, 1);
+      ds->finish();
     }
     phs->finish();
   }
@@ -399,7 +461,10 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
     c.time.end = tms->real("end", 1.0, 0, 1e6, true);
     c.time.cfl = tms->real("cfl", 0.2, 0, 1, true);
     c.time.integrator = tms->choice<IntegratorKind>(
-        "integrator", IntegratorKind::PredictorCorrector, {{"predictor_corrector", IntegratorKind::PredictorCorrector}});
+        "integrator", IntegratorKind::PredictorCorrector,
+        choices({IntegratorKind::PredictorCorrector, IntegratorKind::Symplectic, IntegratorKind::Verlet,
+                 IntegratorKind::Beeman}));
+    c.time.verlet_euler_every = static_cast<int>(tms->integer("verlet_euler_every", 50, 1, 1000000));
     c.time.max_steps = tms->integer("max_steps", 0, 0, 1L << 40);
     tms->finish();
   }
@@ -470,15 +535,19 @@ std::string resolved_case_toml(const CaseConfig& c) {
     s += fmt::format("[[fluid]]\nmin = {}  # m\nmax = {}  # m\n\n", vec_str(b.box.lo, dim), vec_str(b.box.hi, dim));
   s += fmt::format("[wet_bed]\ndepth = {}  # m\n\n", c.wet_bed_depth);
   s += fmt::format("[particles]\ndx = {}  # m\nlattice = \"{}\"\nh_over_dx = {}\n\n", c.particles.dx,
-                   c.particles.lattice == Lattice::Cartesian ? "cartesian" : "staggered", c.particles.h_over_dx);
-  s += fmt::format("[boundary]\nmodel = \"dynamic\"\nlayers = {}\n\n", c.boundary.layers);
+                   name_of(c.particles.lattice), c.particles.h_over_dx);
+  s += fmt::format("[boundary]\nmodel = \"{}\"\nlayers = {}\n\n", name_of(c.boundary.model), c.boundary.layers);
+  const auto& v = c.physics.viscosity;
   s += fmt::format(
       "[physics]\nrho0 = {}  # kg/m^3\ngravity = {}  # m/s^2\ngamma = {}\nc0 = {}  # m/s\nxsph = {}\n"
-      "kernel = \"wendland\"\nviscosity = {{ model = \"artificial\", alpha = {} }}\n\n",
+      "kernel = \"{}\"\n"
+      "viscosity = {{ model = \"{}\", alpha = {}, nu0 = {}, cs = {}, ci = {} }}  # nu0 in m^2/s\n"
+      "density_diffusion = {{ model = \"{}\", delta = {} }}\n\n",
       c.physics.rho0, c.physics.gravity, c.physics.gamma, c.physics.c0, c.physics.xsph_epsilon,
-      c.physics.viscosity.alpha);
-  s += fmt::format("[time]\nend = {}  # s\ncfl = {}\nintegrator = \"predictor_corrector\"\nmax_steps = {}\n\n",
-                   c.time.end, c.time.cfl, c.time.max_steps);
+      name_of(c.physics.kernel), name_of(v.model), v.alpha, v.nu0, v.cs, v.ci,
+      name_of(c.physics.density_diffusion.model), c.physics.density_diffusion.delta);
+  s += fmt::format("[time]\nend = {}  # s\ncfl = {}\nintegrator = \"{}\"\nverlet_euler_every = {}\nmax_steps = {}\n\n",
+                   c.time.end, c.time.cfl, name_of(c.time.integrator), c.time.verlet_euler_every, c.time.max_steps);
   s += fmt::format("[output]\nframe_interval = {}  # s\nseries_interval = {}  # s\nframes = {}\n\n",
                    c.output.frame_interval, c.output.series_interval, c.output.frames);
   s += fmt::format("[health]\nrho_min_ratio = {}\nrho_max_ratio = {}\nmax_lost_fraction = {}\n", c.health.rho_min_ratio,

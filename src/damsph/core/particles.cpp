@@ -99,6 +99,24 @@ Particles<Dim>::Particles() {
 }
 
 template <int Dim>
+void Particles<Dim>::enable_history() {
+  if (history_) return;
+  history_ = true;
+  auto comps = [](VecArray& a) {
+    std::vector<std::vector<Real>*> r;
+    for (auto& c : a) r.push_back(&c);
+    return r;
+  };
+  registry.add_real("acceleration_prev", "m/s^2", "dv/dt of the previous step", false, FieldRole::State,
+                    comps(acc_prev));
+  registry.add_real("acceleration_n", "m/s^2", "dv/dt at step start", false, FieldRole::State, comps(acc_n));
+  registry.add_real("drho_dt_prev", "kg/m^3/s", "continuity rate of the previous step", false, FieldRole::State,
+                    {&drho_prev});
+  registry.add_real("drho_dt_n", "kg/m^3/s", "continuity rate at step start", false, FieldRole::State, {&drho_n});
+  registry.resize(size());
+}
+
+template <int Dim>
 std::size_t Particles<Dim>::bytes() const {
   std::size_t b = 0;
   for (const auto& f : registry.fields())

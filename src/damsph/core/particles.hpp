@@ -89,6 +89,13 @@ struct Particles {
   VecArray x0, v0;
   Array rho0;
 
+  // Rate history for multi-step integrators (Beeman); empty unless
+  // enable_history() registered them.
+  VecArray acc_prev, acc_n;
+  Array drho_prev, drho_n;
+  void enable_history();
+  bool has_history() const { return history_; }
+
   // Rates from the physics.
   VecArray acc;    // dv/dt, m/s^2
   VecArray xsph;   // XSPH velocity correction, m/s
@@ -123,6 +130,9 @@ struct Particles {
 
   // Bytes held by the registered arrays and the reorder scratch (capacity).
   std::size_t bytes() const;
+
+ private:
+  bool history_ = false;
 };
 
 extern template struct Particles<2>;

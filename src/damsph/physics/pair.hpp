@@ -2,20 +2,23 @@
 // once per pair in the loop of rates.hpp and handed to each term.
 #pragma once
 
+#include <cstddef>
+
 #include "damsph/core/types.hpp"
 
 namespace damsph {
 
 template <int Dim>
 struct PairContext {
-  Vec<Dim> dx;    // x_a - x_b, m
-  Vec<Dim> vab;   // v_a - v_b, m/s
-  Real r2;        // |dx|^2, m^2
-  Real vdotr;     // vab . dx, m^2/s
-  Real grad_f;    // grad_a W_ab = grad_f * dx, 1/m^(Dim+2)
+  std::size_t a, b;  // particle indices (for terms with per-particle data)
+  Vec<Dim> dx;       // x_a - x_b, m
+  Vec<Dim> vab;      // v_a - v_b, m/s
+  Real r2;           // |dx|^2, m^2
+  Real vdotr;        // vab . dx, m^2/s
+  Real grad_f;       // grad_a W_ab = grad_f * dx, 1/m^(Dim+2)
   Real rho_a, rho_b;
-  Real c_a, c_b;  // sound speeds, m/s
-  Real mass_b;    // kg
+  Real c_a, c_b;     // sound speeds, m/s
+  Real mass_b;       // kg
 };
 
 }  // namespace damsph

@@ -1,6 +1,7 @@
 // The pair loop: every rate of weakly-compressible SPH in one neighbour pass.
 //
-// Written once as a template over (kernel, viscosity, neighbour search). It is
+// Written once as a template over (kernel, viscosity, density diffusion,
+// neighbour search). It is
 // a gather: each particle sums over its own neighbours in the fixed order of
 // the neighbour search, so results are bit-identical for any thread count.
 //
@@ -8,6 +9,7 @@
 //   continuity  drho_a/dt = sum_b m_b v_ab . grad_a W_ab
 //   momentum    dv_a/dt   = -sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2) grad_a W_ab + visc + g
 //   XSPH        dx_a/dt   = v_a + eps sum_b (m_b / rhobar_ab) v_ba W_ab   (fluid b only)
+//   plus the viscosity term and the density-diffusion term (fluid b only).
 // Dynamic boundary particles (Dalrymple & Knio 2001; Crespo et al. 2007)
 // take part in continuity and push fluid through their pressure, but do not
 // move: their own acceleration is zero.
@@ -19,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "damsph/core/particles.hpp"
 #include "damsph/nsearch/cell_list.hpp"
@@ -30,6 +33,9 @@ namespace damsph {
 struct RateLimits {
   Real dt_force = std::numeric_limits<Real>::infinity();  // s
   Real dt_cv = std::numeric_limits<Real>::infinity();     // s
+  // sum_a m_a de_a/dt: the rate of change of the fluid's thermal energy
+  // (J/s, J/s/m in 2D). Summed in fixed blocks, so reproducible.
+  Real thermal_rate = 0;
 };
 
 struct RateParams {
@@ -38,9 +44,18 @@ struct RateParams {
   Real h = 0;            // m
 };
 
-template <int Dim, class Kernel, class Viscosity, class Neighbors>
+// Particles per block of the parallel loop: each block is summed by one
+// thread in index order, so block sums (thermal energy) are reproducible.
+inline constexpr std::size_t rate_block = 256;
+
+// Thermal energy (Monaghan 1992): de_a/dt = 1/2 sum_b m_b (P_a/rho_a^2 +
+// P_b/rho_b^2 + Pi_ab) v_ab . grad_a W_ab, which for any pair force is
+// -1/2 dv_a^(b) . v_ab; pairs with a (static) wall particle count in full,
+// as the wall keeps no energy. Then kinetic + potential + thermal energy is
+// conserved by the pair terms (XSPH and time stepping aside).
+template <int Dim, class Kernel, class Viscosity, class Diffusion, class Neighbors>
 RateLimits compute_rates(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel, const Viscosity& visc,
-                         const TaitEos& eos, const RateParams& prm) {
+                         const Diffusion& diffusion, const TaitEos& eos, const RateParams& prm) {
   const std::size_t n = P.size();
   const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
 
@@ -55,71 +70,89 @@ RateLimits compute_rates(Particles<Dim>& P, const Neighbors& nb, const Kernel& k
   const bool use_xsph = prm.xsph_eps > 0;
   Real dtf = std::numeric_limits<Real>::infinity();
   Real dtcv = std::numeric_limits<Real>::infinity();
+  const std::size_t blocks = (n + rate_block - 1) / rate_block;
+  std::vector<Real> block_heat(blocks, 0);
 
-  // Dynamic chunks: wall particles are cheap and cluster in index ranges.
+  // Dynamic blocks: wall particles are cheap and cluster in index ranges.
   // Each particle's sums do not depend on which thread computes them.
-#pragma omp parallel for schedule(dynamic, 256) reduction(min : dtf, dtcv)
-  for (std::size_t i = 0; i < n; ++i) {
-    const bool fluid_a = P.kind[i] == fluid;
-    const Vec<Dim> va = P.vel(i);
-    const Real rho_a = P.rho[i];
-    const Real pa = P.p[i] / (rho_a * rho_a);
-    const Real c_a = eos.sound_speed(rho_a);
-    Vec<Dim> acc{};
-    Vec<Dim> xs{};
-    Real drho = 0;
-    Real visc_max = 0;
+#pragma omp parallel for schedule(dynamic, 1) reduction(min : dtf, dtcv)
+  for (std::size_t blk = 0; blk < blocks; ++blk) {
+    Real heat = 0;
+    const std::size_t end = std::min(n, (blk + 1) * rate_block);
+    for (std::size_t i = blk * rate_block; i < end; ++i) {
+      const bool fluid_a = P.kind[i] == fluid;
+      const Vec<Dim> va = P.vel(i);
+      const Real rho_a = P.rho[i];
+      const Real pa = P.p[i] / (rho_a * rho_a);
+      const Real c_a = eos.sound_speed(rho_a);
+      Vec<Dim> acc{};
+      Vec<Dim> xs{};
+      Real drho = 0;
+      Real de = 0;
+      Real visc_max = 0;
 
-    nb.for_each_neighbor(X, i, [&](std::size_t j, const Vec<Dim>& dx, Real r2) {
-      const bool fluid_b = P.kind[j] == fluid;
-      if (!fluid_a && !fluid_b) return;  // static walls exchange nothing
-      PairContext<Dim> c;
-      c.dx = dx;
-      c.r2 = r2;
-      const Real r = std::sqrt(r2);
-      c.grad_f = kernel.grad_factor(r);
-      c.vdotr = 0;
-      for (int d = 0; d < Dim; ++d) {
-        c.vab[d] = va[d] - P.v[d][j];
-        c.vdotr += c.vab[d] * dx[d];
-      }
-      drho += m * c.vdotr * c.grad_f;
-      if (!fluid_a) return;
+      nb.for_each_neighbor(X, i, [&](std::size_t j, const Vec<Dim>& dx, Real r2) {
+        const bool fluid_b = P.kind[j] == fluid;
+        if (!fluid_a && !fluid_b) return;  // static walls exchange nothing
+        PairContext<Dim> c;
+        c.a = i;
+        c.b = j;
+        c.dx = dx;
+        c.r2 = r2;
+        const Real r = std::sqrt(r2);
+        c.grad_f = kernel.grad_factor(r);
+        c.vdotr = 0;
+        for (int d = 0; d < Dim; ++d) {
+          c.vab[d] = va[d] - P.v[d][j];
+          c.vdotr += c.vab[d] * dx[d];
+        }
+        drho += m * c.vdotr * c.grad_f;
+        if (!fluid_a) return;
 
-      const Real rho_b = P.rho[j];
-      c.rho_a = rho_a;
-      c.rho_b = rho_b;
-      c.c_a = c_a;
-      c.c_b = eos.sound_speed(rho_b);
-      c.mass_b = m;
-      const Real s = -m * (pa + P.p[j] / (rho_b * rho_b)) * c.grad_f;
-      for (int d = 0; d < Dim; ++d) acc[d] += s * dx[d];
-      visc.accumulate(c, acc);
-      visc_max = std::max(visc_max, std::abs(h * c.vdotr / (r2 + eta2)));
-      if (use_xsph && fluid_b) {
-        const Real w = m / (0.5 * (rho_a + rho_b)) * kernel.W(r);
-        for (int d = 0; d < Dim; ++d) xs[d] -= w * c.vab[d];
-      }
-    });
+        const Real rho_b = P.rho[j];
+        c.rho_a = rho_a;
+        c.rho_b = rho_b;
+        c.c_a = c_a;
+        c.c_b = eos.sound_speed(rho_b);
+        c.mass_b = m;
+        if constexpr (Diffusion::active)
+          if (fluid_b) drho += diffusion.drho(c);
+        Vec<Dim> da;
+        const Real s = -m * (pa + P.p[j] / (rho_b * rho_b)) * c.grad_f;
+        for (int d = 0; d < Dim; ++d) da[d] = s * dx[d];
+        visc.accumulate(c, da);
+        acc += da;
+        de -= (fluid_b ? 0.5 : 1.0) * dot(da, c.vab);
+        visc_max = std::max(visc_max, std::abs(h * c.vdotr / (r2 + eta2)));
+        if (use_xsph && fluid_b) {
+          const Real w = m / (0.5 * (rho_a + rho_b)) * kernel.W(r);
+          for (int d = 0; d < Dim; ++d) xs[d] -= w * c.vab[d];
+        }
+      });
 
-    P.drho[i] = drho;
-    if (fluid_a) {
-      acc[vertical_axis<Dim>] -= prm.gravity;
-      for (int d = 0; d < Dim; ++d) {
-        P.acc[d][i] = acc[d];
-        P.xsph[d][i] = prm.xsph_eps * xs[d];
-      }
-      const Real f = norm(acc);
-      if (f > 0) dtf = std::min(dtf, std::sqrt(h / f));
-      dtcv = std::min(dtcv, h / (c_a + visc_max));
-    } else {
-      for (int d = 0; d < Dim; ++d) {
-        P.acc[d][i] = 0;
-        P.xsph[d][i] = 0;
+      P.drho[i] = drho;
+      if (fluid_a) {
+        heat += m * de;
+        acc[vertical_axis<Dim>] -= prm.gravity;
+        for (int d = 0; d < Dim; ++d) {
+          P.acc[d][i] = acc[d];
+          P.xsph[d][i] = prm.xsph_eps * xs[d];
+        }
+        const Real f = norm(acc);
+        if (f > 0) dtf = std::min(dtf, std::sqrt(h / f));
+        dtcv = std::min(dtcv, h / (c_a + visc_max));
+      } else {
+        for (int d = 0; d < Dim; ++d) {
+          P.acc[d][i] = 0;
+          P.xsph[d][i] = 0;
+        }
       }
     }
+    block_heat[blk] = heat;
   }
-  return {dtf, dtcv};
+  Real heat = 0;
+  for (const Real b : block_heat) heat += b;
+  return {dtf, dtcv, heat};
 }
 
 }  // namespace damsph
@@ -133,7 +166,8 @@ namespace damsph {
 // neighbours, so the result does not depend on the thread count.
 template <int Dim, class Kernel, class Viscosity, class Neighbors>
 std::vector<Vec<Dim>> boundary_forces(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel,
-                                      const Viscosity& visc, const TaitEos& eos) {
+                                      Viscosity& visc, const TaitEos& eos) {
+  visc.prepare(P, nb, kernel);
   const std::size_t n = P.size();
   const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
   std::vector<Vec<Dim>> force(n);
@@ -150,6 +184,8 @@ std::vector<Vec<Dim>> boundary_forces(Particles<Dim>& P, const Neighbors& nb, co
       if (P.kind[a] != fluid) return;
       // The pair as the fluid particle a sees it (dx = x_a - x_b).
       PairContext<Dim> c;
+      c.a = a;
+      c.b = b;
       c.dx = dx_ba * Real(-1);
       c.r2 = r2;
       c.grad_f = kernel.grad_factor(std::sqrt(r2));

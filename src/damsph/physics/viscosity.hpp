@@ -1,12 +1,28 @@
-// Viscosity terms. Each adds its share of dv_a/dt for one pair.
+// Viscosity terms. Each adds its share of dv_a/dt for one pair; prepare()
+// runs once per force evaluation, after the sort, for terms that need
+// per-particle data first.
 //
 // Artificial viscosity (Monaghan 1992, Annu. Rev. Astron. Astrophys. 30, 543):
-//   Pi_ab = -alpha cbar_ab mu_ab / rhobar_ab  if v_ab . r_ab < 0, else 0,
-//   mu_ab = h v_ab . r_ab / (r_ab^2 + eta^2),  eta^2 = 0.01 h^2,
-//   dv_a/dt += -m_b Pi_ab grad_a W_ab.
-// alpha is dimensionless (0.01-0.1 for water); h in m.
+//   dv_a/dt += -m_b Pi_ab grad_a W_ab,
+//   Pi_ab = -alpha cbar_ab mu_ab / rhobar_ab if v_ab . r_ab < 0 else 0,
+//   mu_ab = h v_ab . r_ab / (r_ab^2 + eta^2),  eta^2 = 0.01 h^2;  alpha (-).
+// Laminar viscosity (Morris et al. 1997, J. Comput. Phys. 136, 214, in the
+// form of Lo & Shao 2002, Appl. Ocean Res. 24, 275):
+//   dv_a/dt += m_b 4 nu0 (r_ab . grad_a W_ab) / ((rho_a + rho_b)(r_ab^2 + eta^2)) v_ab;
+//   nu0 (m^2/s), 0.893e-6 for water at 25 C.
+// Laminar + sub-particle-scale turbulence (Smagorinsky LES, Favre-averaged;
+// Dalrymple & Rogers 2006, Coast. Eng. 53, 141):
+//   tau_ij / rho = 2 nu_t S_ij - 2/3 nu_t S_kk delta_ij - 2/3 C_I dl^2 |S|^2 delta_ij,
+//   nu_t = (C_s dl)^2 |S|, |S| = sqrt(2 S_ij S_ij), C_s = 0.12, C_I = 0.0066,
+//   dl = dx (m);  dv_a/dt += m_b (tau_a/rho_a^2 + tau_b/rho_b^2) . grad_a W_ab.
 #pragma once
 
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "damsph/core/particles.hpp"
+#include "damsph/nsearch/cell_list.hpp"
 #include "damsph/physics/pair.hpp"
 
 namespace damsph {
@@ -16,7 +32,8 @@ class ArtificialViscosity {
   static constexpr const char* name = "artificial";
   ArtificialViscosity(Real alpha, Real h) : alpha_(alpha), h_(h), eta2_(0.01 * h * h) {}
 
-  Real alpha() const { return alpha_; }
+  template <int Dim, class Kernel, class Neighbors>
+  void prepare(const Particles<Dim>&, const Neighbors&, const Kernel&) {}
 
   template <int Dim>
   void accumulate(const PairContext<Dim>& p, Vec<Dim>& acc) const {
@@ -29,6 +46,97 @@ class ArtificialViscosity {
 
  private:
   Real alpha_, h_, eta2_;
+};
+
+class LaminarViscosity {
+ public:
+  static constexpr const char* name = "laminar";
+  LaminarViscosity(Real nu0, Real h) : nu0_(nu0), eta2_(0.01 * h * h) {}
+
+  template <int Dim, class Kernel, class Neighbors>
+  void prepare(const Particles<Dim>&, const Neighbors&, const Kernel&) {}
+
+  template <int Dim>
+  void accumulate(const PairContext<Dim>& p, Vec<Dim>& acc) const {
+    // r_ab . grad_a W_ab = grad_f r^2
+    const Real s = p.mass_b * 4 * nu0_ * p.grad_f * p.r2 / ((p.rho_a + p.rho_b) * (p.r2 + eta2_));
+    for (int d = 0; d < Dim; ++d) acc[d] += s * p.vab[d];
+  }
+
+ private:
+  Real nu0_, eta2_;
+};
+
+class LaminarSps {
+ public:
+  static constexpr const char* name = "laminar_sps";
+  LaminarSps(Real nu0, Real h, Real dl, Real cs = 0.12, Real ci = 0.0066)
+      : laminar_(nu0, h), cs_dl2_((cs * dl) * (cs * dl)), ci_dl2_(ci * dl * dl) {}
+
+  // tau_a / rho_a^2 per particle (symmetric; 3 components in 2D, 6 in 3D),
+  // from the velocity gradient grad v_a = sum_b m_b/rho_b (v_b - v_a) (x) grad_a W_ab.
+  template <int Dim, class Kernel, class Neighbors>
+  void prepare(const Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel) {
+    constexpr int nc = Dim * (Dim + 1) / 2;
+    const std::size_t n = P.size();
+    tau_.resize(n * nc);
+    PositionsView<Dim> X;
+    for (int d = 0; d < Dim; ++d) X[d] = P.x[d];
+    const Real m = P.mass;
+#pragma omp parallel for schedule(dynamic, 256)
+    for (std::size_t a = 0; a < n; ++a) {
+      Real* t = &tau_[a * nc];
+      for (int k = 0; k < nc; ++k) t[k] = 0;
+      if (!P.is_fluid(a)) continue;
+      Real g[Dim][Dim] = {};
+      nb.for_each_neighbor(X, a, [&](std::size_t b, const Vec<Dim>& dx, Real r2) {
+        const Real f = kernel.grad_factor(std::sqrt(r2)) * m / P.rho[b];
+        for (int i = 0; i < Dim; ++i)
+          for (int j = 0; j < Dim; ++j) g[i][j] += (P.v[i][b] - P.v[i][a]) * f * dx[j];  // d v_i / d x_j
+      });
+      Real S[Dim][Dim];
+      Real ss = 0, trace = 0;
+      for (int i = 0; i < Dim; ++i)
+        for (int j = 0; j < Dim; ++j) {
+          S[i][j] = 0.5 * (g[i][j] + g[j][i]);
+          ss += S[i][j] * S[i][j];
+        }
+      for (int i = 0; i < Dim; ++i) trace += S[i][i];
+      const Real s_mag = std::sqrt(2 * ss);
+      const Real nu_t = cs_dl2_ * s_mag;
+      const Real inv_rho = 1 / P.rho[a];  // tau/rho^2 = (tau/rho) / rho
+      int k = 0;
+      for (int i = 0; i < Dim; ++i)
+        for (int j = i; j < Dim; ++j, ++k) {
+          Real tr = 2 * nu_t * S[i][j];
+          if (i == j) tr -= 2.0 / 3.0 * (nu_t * trace + ci_dl2_ * s_mag * s_mag);
+          t[k] = tr * inv_rho;
+        }
+    }
+  }
+
+  template <int Dim>
+  void accumulate(const PairContext<Dim>& p, Vec<Dim>& acc) const {
+    laminar_.accumulate(p, acc);
+    constexpr int nc = Dim * (Dim + 1) / 2;
+    const Real* ta = &tau_[p.a * nc];
+    const Real* tb = &tau_[p.b * nc];
+    // (tau_a/rho_a^2 + tau_b/rho_b^2) . grad W, grad W = grad_f dx
+    int k = 0;
+    Real sum[Dim][Dim];
+    for (int i = 0; i < Dim; ++i)
+      for (int j = i; j < Dim; ++j, ++k) sum[i][j] = sum[j][i] = ta[k] + tb[k];
+    for (int i = 0; i < Dim; ++i) {
+      Real s = 0;
+      for (int j = 0; j < Dim; ++j) s += sum[i][j] * p.dx[j];
+      acc[i] += p.mass_b * s * p.grad_f;
+    }
+  }
+
+ private:
+  LaminarViscosity laminar_;
+  Real cs_dl2_, ci_dl2_;
+  std::vector<Real> tau_;
 };
 
 }  // namespace damsph

@@ -142,8 +142,8 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt) {
   write_file_atomic(opt.out / "summary.json", summary_json(c, s));
 
   std::ofstream series(opt.out / "series.csv");
-  series << "time,dt,kinetic_energy,potential_energy,total_mass,fluid_particles,boundary_particles,outflow,leaked,"
-            "max_speed,dt_limit\n";
+  series << "time,dt,kinetic_energy,potential_energy,thermal_energy,total_energy,total_mass,fluid_particles,"
+            "boundary_particles,outflow,leaked,max_speed,dt_limit\n";
   PvdSeries pvd(opt.out / "frames.pvd");
   int frame = 0;
   Real last_frame_time = -1;
@@ -159,8 +159,10 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt) {
   auto write_row = [&] {
     last_row_time = sim.time();
     const auto e = energies(sim);
-    series << fmt::format("{:.9g},{:.6g},{:.10g},{:.10g},{:.10g},{},{},{},{},{:.6g},{}\n", sim.time(), last.dt,
-                          e.kinetic, e.potential, e.mass, e.fluid, e.boundary, sim.outflow_count(),
+    const double th = sim.thermal_energy();
+    series << fmt::format("{:.9g},{:.6g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{},{},{},{},{:.6g},{}\n", sim.time(),
+                          last.dt, e.kinetic, e.potential, th, e.kinetic + e.potential + th, e.mass, e.fluid,
+                          e.boundary, sim.outflow_count(),
                           sim.leaked_count(), e.max_speed, last.limit == DtLimit::Force ? "force" : "viscous");
     series.flush();
   };

@@ -9,6 +9,49 @@ namespace damsph {
 
 namespace {
 template <int Dim>
+KernelOption<Dim> make_kernel(const CaseConfig& c) {
+  switch (c.physics.kernel) {
+    case KernelKind::CubicSpline: return CubicSpline<Dim>(c.h);
+    case KernelKind::Quadratic: return Quadratic<Dim>(c.h);
+    case KernelKind::Gaussian: return Gaussian<Dim>(c.h);
+    case KernelKind::Wendland: break;
+  }
+  return Wendland<Dim>(c.h);
+}
+
+ViscosityOption make_viscosity(const CaseConfig& c) {
+  const auto& v = c.physics.viscosity;
+  switch (v.model) {
+    case ViscosityKind::Laminar: return LaminarViscosity(v.nu0, c.h);
+    case ViscosityKind::LaminarSps: return LaminarSps(v.nu0, c.h, c.particles.dx, v.cs, v.ci);
+    case ViscosityKind::Artificial: break;
+  }
+  return ArtificialViscosity(v.alpha, c.h);
+}
+
+DiffusionOption make_diffusion(const CaseConfig& c) {
+  const auto& d = c.physics.density_diffusion;
+  switch (d.model) {
+    case DiffusionKind::MolteniColagrossi: return MolteniColagrossi(d.delta, c.h, c.physics.c0);
+    case DiffusionKind::Fourtakas:
+      return Fourtakas(d.delta, c.h, c.physics.c0, c.physics.rho0, c.physics.gravity, c.tait_b, c.physics.gamma);
+    case DiffusionKind::None: break;
+  }
+  return NoDiffusion{};
+}
+
+IntegratorOption make_integrator(const CaseConfig& c) {
+  const Real floor = c.physics.rho0;
+  switch (c.time.integrator) {
+    case IntegratorKind::Symplectic: return Symplectic(floor);
+    case IntegratorKind::Verlet: return Verlet(floor, c.time.verlet_euler_every);
+    case IntegratorKind::Beeman: return Beeman(floor);
+    case IntegratorKind::PredictorCorrector: break;
+  }
+  return PredictorCorrector(floor);
+}
+
+template <int Dim>
 Vec<Dim> lo_of(const Box& b) {
   Vec<Dim> v;
   for (int d = 0; d < Dim; ++d) v[d] = b.lo[d];
@@ -27,13 +70,15 @@ Simulation<Dim>::Simulation(const CaseConfig& c)
     : cfg_(c),
       P_(std::make_unique<Particles<Dim>>()),
       eos_(c.physics.rho0, c.physics.c0, c.physics.gamma),
-      kernel_(Wendland<Dim>(c.h)),
-      viscosity_(ArtificialViscosity(c.physics.viscosity.alpha, c.h)),
-      integrator_(c.physics.rho0),
+      kernel_(make_kernel<Dim>(c)),
+      viscosity_(make_viscosity(c)),
+      diffusion_(make_diffusion(c)),
+      integrator_(make_integrator(c)),
       domain_(particle_domain<Dim>(c)),
       cells_(lo_of<Dim>(domain_), hi_of<Dim>(domain_), 2 * c.h) {
   if (c.dimension != Dim) throw std::logic_error("Simulation dimension does not match the case");
   build_particles<Dim>(cfg_, *P_);
+  if (std::holds_alternative<Beeman>(integrator_)) P_->enable_history();
   initial_fluid_ = fluid_count();
   rate_params_ = {c.physics.gravity, c.physics.xsph_epsilon, c.h};
 }
@@ -70,22 +115,30 @@ void Simulation<Dim>::refresh_pressure() {
 }
 
 template <int Dim>
+int Simulation<Dim>::evaluations_per_step() const {
+  return std::visit([](const auto& i) { return i.evaluations_per_step; }, integrator_);
+}
+
+template <int Dim>
 RateLimits Simulation<Dim>::evaluate_rates(bool keep_step_state) {
   sort_by_cell(keep_step_state);
   ++evaluations_;
+  rates_valid_ = true;
   return std::visit(
-      [&](const auto& kernel, const auto& visc) {
-        return compute_rates<Dim>(*P_, cells_, kernel, visc, eos_, rate_params_);
+      [&](const auto& kernel, auto& visc, const auto& diffusion) {
+        visc.prepare(*P_, cells_, kernel);
+        return compute_rates<Dim>(*P_, cells_, kernel, visc, diffusion, eos_, rate_params_);
       },
-      kernel_, viscosity_);
+      kernel_, viscosity_, diffusion_);
 }
 
 template <int Dim>
 std::vector<Vec<Dim>> Simulation<Dim>::boundary_forces() {
   sort_by_cell(true);
+  rates_valid_ = false;
   refresh_pressure();
   return std::visit(
-      [&](const auto& kernel, const auto& visc) { return damsph::boundary_forces<Dim>(*P_, cells_, kernel, visc, eos_); },
+      [&](const auto& kernel, auto& visc) { return damsph::boundary_forces<Dim>(*P_, cells_, kernel, visc, eos_); },
       kernel_, viscosity_);
 }
 
@@ -99,15 +152,22 @@ Real Simulation<Dim>::choose_dt(const RateLimits& l, DtLimit& which) const {
   return dt;
 }
 
-// The step pipeline: neighbours + rates at t^n -> time step -> predictor ->
-// neighbours + rates at t^{n+1/2} -> corrector. Health checks and output
-// triggers follow in the caller (run.cpp), once per step.
+// The step pipeline: neighbours + rates at t^n (when the integrator needs
+// them fresh, or the last ones are stale) -> time step from their limits ->
+// the integrator's stages, each with neighbours + rates -> thermal energy.
+// Health checks and output triggers follow in the caller (run.cpp).
 template <int Dim>
 StepInfo Simulation<Dim>::step() {
   StepInfo info;
-  const RateLimits limits = evaluate_rates(/*keep_step_state=*/false);
-  info.dt = choose_dt(limits, info.limit);
-  integrator_.step(*P_, info.dt, [&] { evaluate_rates(/*keep_step_state=*/true); });
+  std::visit(
+      [&](auto& integ) {
+        using I = std::decay_t<decltype(integ)>;
+        if (I::fresh_rates || !rates_valid_) last_limits_ = evaluate_rates(I::keeps_history);
+        info.dt = choose_dt(last_limits_, info.limit);
+        integ.step(*P_, info.dt, [&] { last_limits_ = evaluate_rates(true); });
+      },
+      integrator_);
+  thermal_energy_ += info.dt * last_limits_.thermal_rate;
   time_ += info.dt;
   ++steps_;
   return info;
@@ -166,7 +226,10 @@ std::optional<Instability> Simulation<Dim>::check_health() {
       ++outflow_;
     }
   }
-  if (keep.size() != n) P.registry.apply_permutation(keep);
+  if (keep.size() != n) {
+    P.registry.apply_permutation(keep);
+    rates_valid_ = false;
+  }
   if (static_cast<double>(leaked_) > cfg_.health.max_lost_fraction * static_cast<double>(initial_fluid_))
     return Instability{time_, steps_, first_leak.value_or(0),
                        fmt::format("{} fluid particles crossed closed walls (limit {:.3g} % of {})", leaked_,

@@ -10,9 +10,10 @@
 
 #include "damsph/case/case_config.hpp"
 #include "damsph/core/particles.hpp"
-#include "damsph/integrate/predictor_corrector.hpp"
-#include "damsph/kernels/wendland.hpp"
+#include "damsph/integrate/integrators.hpp"
+#include "damsph/kernels/kernels.hpp"
 #include "damsph/nsearch/cell_list.hpp"
+#include "damsph/physics/density_diffusion.hpp"
 #include "damsph/physics/eos.hpp"
 #include "damsph/physics/rates.hpp"
 #include "damsph/physics/viscosity.hpp"
@@ -20,10 +21,12 @@
 namespace damsph {
 
 // Physics options, chosen once per run. Adding an option = adding a type
-// to one of these variants (and its tests); the pair loop is shared.
+// to one of these variants (and its tests); the pair loop is shared and
+// one std::visit per force evaluation picks the instantiation.
 template <int Dim>
-using KernelOption = std::variant<Wendland<Dim>>;
-using ViscosityOption = std::variant<ArtificialViscosity>;
+using KernelOption = std::variant<Wendland<Dim>, CubicSpline<Dim>, Quadratic<Dim>, Gaussian<Dim>>;
+using ViscosityOption = std::variant<ArtificialViscosity, LaminarViscosity, LaminarSps>;
+using DiffusionOption = std::variant<NoDiffusion, MolteniColagrossi, Fourtakas>;
 
 enum class DtLimit { Force, Viscous };
 
@@ -51,6 +54,10 @@ class Simulation {
   Real time() const { return time_; }
   long steps() const { return steps_; }
   long force_evaluations() const { return evaluations_; }
+  int evaluations_per_step() const;
+  // Thermal energy gained by the fluid since t = 0 (J, J/m in 2D), from the
+  // thermal-energy equation integrated with the step's rates.
+  Real thermal_energy() const { return thermal_energy_; }
   std::size_t fluid_count() const;
   std::size_t initial_fluid_count() const { return initial_fluid_; }
   std::size_t boundary_count() const { return P_->size() - fluid_count(); }
@@ -82,7 +89,8 @@ class Simulation {
   TaitEos eos_;
   KernelOption<Dim> kernel_;
   ViscosityOption viscosity_;
-  PredictorCorrector integrator_;
+  DiffusionOption diffusion_;
+  IntegratorOption integrator_;
   Box domain_;
   CellList<Dim> cells_;
   void sort_by_cell(bool keep_step_state);
@@ -90,6 +98,9 @@ class Simulation {
   std::vector<std::uint32_t> perm_, cell_scratch_;
   RateParams rate_params_;
   Real time_ = 0;
+  Real thermal_energy_ = 0;
+  RateLimits last_limits_;
+  bool rates_valid_ = false;  // the rates in the store match the current order
   long steps_ = 0;
   long evaluations_ = 0;
   std::size_t initial_fluid_ = 0, outflow_ = 0, leaked_ = 0;
