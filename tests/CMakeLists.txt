@@ -13,10 +13,11 @@ function(damsph_test name label)
 endfunction()
 
 damsph_test(unit_tests unit
-  unit/test_kernels.cpp unit/test_neighbours.cpp unit/test_case_file.cpp unit/test_geometry.cpp)
+  unit/test_kernels.cpp unit/test_neighbours.cpp unit/test_case_file.cpp unit/test_geometry.cpp
+  unit/test_integrators.cpp)
 damsph_test(regression_tests regression
   regression/test_still_water.cpp regression/test_determinism.cpp regression/test_cli.cpp
-  regression/test_cases.cpp)
+  regression/test_cases.cpp regression/test_numerics.cpp)
 add_dependencies(regression_tests damsph)
 damsph_test(validation_quick_tests validation_quick validation/test_martin_moyce.cpp)
 # Full validation (finer resolutions, on demand: scripts/validate-full.sh).

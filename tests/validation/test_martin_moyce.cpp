@@ -40,7 +40,6 @@ double interpolate(const std::vector<std::pair<double, double>>& v, double t) {
     }
   return v.back().second;
 }
-}  // namespace
 
 // The quick tier runs the shipped a/dx = 40 with a 5 % bound. The full tier
 // (label validation_full) doubles the resolution: the front then runs a
@@ -55,18 +54,24 @@ constexpr double kRefine = 1, kBound = 0.05;
 constexpr double kRefine = 2, kBound = 0.075;
 #endif
 
-TEST(MartinMoyce, MM_TEST_NAME) {
+struct FrontResult {
+  double worst;             // with the release lag
+  double worst_unshifted;
+};
+
+// Runs the shipped case with `sets` and compares the front with both data sets.
+FrontResult front_errors(const std::vector<std::string>& sets, bool print) {
   const auto dir = test::source_dir();
-  auto c0 = read_case((dir / "cases/2d/collapse_martin_moyce.toml").string());
-  auto c = read_case((dir / "cases/2d/collapse_martin_moyce.toml").string(),
-                     {"time.end=0.16", "particles.dx=" + std::to_string(c0.particles.dx / kRefine)});
+  auto c = read_case((dir / "cases/2d/collapse_martin_moyce.toml").string(), sets);
   const double a = c.fluid[0].box.hi[0];
   const double tscale = std::sqrt(2 * c.physics.gravity / a);
   Simulation<2> sim(c);
   std::vector<std::pair<double, double>> model{{0.0, 1.0}};
   while (sim.time() < c.time.end - 1e-12) {
     sim.step();
-    ASSERT_FALSE(sim.check_health().has_value());
+    const auto bad = sim.check_health();
+    EXPECT_FALSE(bad.has_value()) << (bad ? bad->reason : "");
+    if (bad) break;
     const auto& P = sim.particles();
     double xf = 0;
     for (std::size_t i = 0; i < P.size(); ++i)
@@ -76,20 +81,50 @@ TEST(MartinMoyce, MM_TEST_NAME) {
   const auto data = read_tz(dir / "data/validation/martin_moyce_1952/mm_n2_a2.25in_front_pysph.csv");
   const auto lethe = read_tz(dir / "data/validation/martin_moyce_1952/mm_n2_front_lethe.csv");
   const double lag = 0.175;
-  double worst = 0, worst_unshifted = 0;
+  FrontResult r{0, 0};
   for (const auto& set : {data, lethe}) {
     for (const auto& [T, Z] : set) {
       if (T > 2.5 || T < 0.8) continue;
       const double zm = interpolate(model, T - lag);
       const double err = (zm - Z) / Z;
       const double err0 = (interpolate(model, T) - Z) / Z;
-      std::printf("T = %.3f  Z_exp = %.3f  Z_sph(T - %.3f) = %.3f  error = %+.2f %%  (unshifted %+.2f %%)\n", T, Z,
-                  lag, zm, 100 * err, 100 * err0);
-      worst = std::max(worst, std::abs(err));
-      worst_unshifted = std::max(worst_unshifted, std::abs(err0));
-      EXPECT_LT(std::abs(err), kBound) << "T = " << T;
+      if (print)
+        std::printf("T = %.3f  Z_exp = %.3f  Z_sph(T - %.3f) = %.3f  error = %+.2f %%  (unshifted %+.2f %%)\n", T, Z,
+                    lag, zm, 100 * err, 100 * err0);
+      r.worst = std::max(r.worst, std::abs(err));
+      r.worst_unshifted = std::max(r.worst_unshifted, std::abs(err0));
     }
   }
-  std::printf("worst front error for 0.8 <= T <= 2.5: %.2f %% with the release lag, %.2f %% without\n", 100 * worst,
-              100 * worst_unshifted);
+  return r;
 }
+}  // namespace
+
+TEST(MartinMoyce, MM_TEST_NAME) {
+  auto c0 = read_case((test::source_dir() / "cases/2d/collapse_martin_moyce.toml").string());
+  const auto r = front_errors({"time.end=0.16", "particles.dx=" + std::to_string(c0.particles.dx / kRefine)}, true);
+  std::printf("worst front error for 0.8 <= T <= 2.5: %.2f %% with the release lag, %.2f %% without\n",
+              100 * r.worst, 100 * r.worst_unshifted);
+  EXPECT_LT(r.worst, kBound);
+}
+
+#ifndef DAMSPH_FULL_VALIDATION
+// Every numerics option on the same collapse, at a/dx = 30: each keeps the
+// lag-corrected front within 7.5 % of the experiment for 0.8 <= T <= 2.5.
+class MartinMoyceOptions : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(MartinMoyceOptions, FrontWithinTolerance) {
+  const double dx = 0.05715 / 30;
+  const auto r = front_errors({"time.end=0.16", "particles.dx=" + std::to_string(dx), GetParam()}, false);
+  std::printf("%-45s worst front error %.2f %% (unshifted %.2f %%)\n", GetParam().c_str(), 100 * r.worst,
+              100 * r.worst_unshifted);
+  EXPECT_LT(r.worst, 0.075);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    EveryOption, MartinMoyceOptions,
+    ::testing::Values("physics.kernel=wendland", "physics.kernel=cubic_spline", "physics.kernel=quadratic",
+                      "physics.kernel=gaussian", "physics.viscosity.model=laminar",
+                      "physics.viscosity.model=laminar_sps", "physics.density_diffusion.model=molteni_colagrossi",
+                      "physics.density_diffusion.model=fourtakas", "time.integrator=symplectic",
+                      "time.integrator=verlet", "time.integrator=beeman", "particles.lattice=staggered"));
+#endif

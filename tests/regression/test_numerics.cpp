@@ -1,0 +1,113 @@
+// Behaviour of the numerics options on whole runs:
+//  - delta-SPH cuts the pressure noise of still water: at least 5x with the
+//    Fourtakas variant; at least 3x with Molteni-Colagrossi, whose diffusion
+//    of the hydrostatic density gradient distorts the profile itself;
+//  - total energy (kinetic + potential + thermal) of a 2D dam break with
+//    artificial viscosity changes by less than 1 % over 1 s, every integrator;
+//  - no particle crosses a wall in a 2 s dam break.
+#include <gtest/gtest.h>
+
+#include "damsph/solver/simulation.hpp"
+#include "test_util.hpp"
+
+using namespace damsph;
+
+namespace {
+const char* kStill = R"(
+[case]
+name = "still"
+dimension = 2
+[tank]
+min = [0.0, 0.0]
+max = [0.5, 0.3]
+[[fluid]]
+min = [0.0, 0.0]
+max = [0.5, 0.2]
+[particles]
+dx = 0.01
+[time]
+end = 1.0
+)";
+
+// Standard deviation of the particle pressure about the best hydrostatic
+// line p = p0 - s z, over the fluid below 3/4 of the depth.
+double pressure_noise(Simulation<2>& sim) {
+  sim.refresh_pressure();
+  const auto& P = sim.particles();
+  double n = 0, sz = 0, sp = 0, szz = 0, szp = 0;
+  std::vector<std::pair<double, double>> pts;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!P.is_fluid(i) || P.x[1][i] > 0.15) continue;
+    const double z = P.x[1][i], p = P.p[i];
+    pts.emplace_back(z, p);
+    n += 1, sz += z, sp += p, szz += z * z, szp += z * p;
+  }
+  const double slope = (n * szp - sz * sp) / (n * szz - sz * sz), p0 = (sp - slope * sz) / n;
+  double var = 0;
+  for (const auto& [z, p] : pts) var += (p - p0 - slope * z) * (p - p0 - slope * z);
+  return std::sqrt(var / n);
+}
+
+double still_water_noise(const std::string& model) {
+  Simulation<2> sim(test::case_from_text(kStill, {"physics.density_diffusion.model=" + model}));
+  double sum = 0;
+  int samples = 0;
+  while (sim.time() < 1.0 - 1e-12) {
+    sim.step();
+    EXPECT_FALSE(sim.check_health().has_value());
+    if (sim.time() > 0.8) {
+      sum += pressure_noise(sim);
+      ++samples;
+    }
+  }
+  return sum / samples;
+}
+}  // namespace
+
+TEST(DensityDiffusion, CutsStillWaterPressureNoise) {
+  const double none = still_water_noise("none");
+  const double mc = still_water_noise("molteni_colagrossi");
+  const double ft = still_water_noise("fourtakas");
+  std::printf("pressure noise about hydrostatic (Pa): none %.2f, Molteni-Colagrossi %.2f (%.1fx), Fourtakas %.2f "
+              "(%.1fx)\n",
+              none, mc, none / mc, ft, none / ft);
+  EXPECT_GT(none / mc, 3.0);
+  EXPECT_GT(none / ft, 5.0);
+}
+
+class EnergyTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EnergyTest, DamBreakTotalEnergyWithinOnePercentOverOneSecond) {
+  const auto c = read_case((test::source_dir() / "cases/2d/dam_break_1a.toml").string(),
+                           {"particles.dx=0.02", "time.integrator=" + GetParam(), "time.end=2.0"});
+  Simulation<2> sim(c);
+  auto total = [&] {
+    const auto& P = sim.particles();
+    double e = sim.thermal_energy();
+    for (std::size_t i = 0; i < P.size(); ++i)
+      if (P.is_fluid(i)) e += P.mass * (0.5 * dot(P.vel(i), P.vel(i)) + c.physics.gravity * P.x[1][i]);
+    return e;
+  };
+  const double e0 = total();
+  double e1 = 0, ke_max = 0;
+  while (sim.time() < c.time.end - 1e-12) {
+    sim.step();
+    const auto bad = sim.check_health();
+    ASSERT_FALSE(bad.has_value()) << bad->reason;
+    if (sim.time() <= 1.0) e1 = total();
+    const auto& P = sim.particles();
+    double ke = 0;
+    for (std::size_t i = 0; i < P.size(); ++i)
+      if (P.is_fluid(i)) ke += 0.5 * P.mass * dot(P.vel(i), P.vel(i));
+    ke_max = std::max(ke_max, ke);
+  }
+  std::printf("%s: total energy change over 1 s %.4f %% (peak kinetic energy %.1f J/m of %.1f J/m)\n",
+              GetParam().c_str(), 100 * (e1 / e0 - 1), ke_max, e0);
+  EXPECT_LT(std::abs(e1 / e0 - 1), 0.01);
+  EXPECT_GT(ke_max, 0.02 * e0);  // the water really moved
+  EXPECT_EQ(sim.leaked_count(), 0u) << "particles crossed a wall";
+  EXPECT_EQ(sim.fluid_count(), sim.initial_fluid_count());
+}
+
+INSTANTIATE_TEST_SUITE_P(AllIntegrators, EnergyTest,
+                         ::testing::Values("predictor_corrector", "symplectic", "verlet", "beeman"));
