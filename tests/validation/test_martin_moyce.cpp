@@ -126,5 +126,6 @@ INSTANTIATE_TEST_SUITE_P(
                       "physics.kernel=gaussian", "physics.viscosity.model=laminar",
                       "physics.viscosity.model=laminar_sps", "physics.density_diffusion.model=molteni_colagrossi",
                       "physics.density_diffusion.model=fourtakas", "time.integrator=symplectic",
-                      "time.integrator=verlet", "time.integrator=beeman", "particles.lattice=staggered"));
+                      "time.integrator=verlet", "time.integrator=beeman", "particles.lattice=staggered",
+                      "physics.density_filter.model=shepard", "physics.density_filter.model=mls"));
 #endif

@@ -80,6 +80,14 @@ struct DiffusionConfig {
   Real delta = 0.1;      // delta-SPH coefficient, -
 };
 
+enum class FilterModel { None, Shepard, Mls };
+const char* name_of(FilterModel);
+
+struct FilterConfig {
+  FilterModel model = FilterModel::None;
+  int every = 30;        // apply every this many steps
+};
+
 struct PhysicsConfig {
   Real rho0 = 1000;          // reference density, kg/m^3
   Real gravity = 9.81;       // magnitude, m/s^2, acting along -z
@@ -90,6 +98,7 @@ struct PhysicsConfig {
   KernelKind kernel = KernelKind::Wendland;
   ViscosityConfig viscosity;
   DiffusionConfig density_diffusion;
+  FilterConfig density_filter;
 };
 
 struct ParticlesConfig {

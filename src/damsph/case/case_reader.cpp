@@ -51,6 +51,14 @@ const char* name_of(DiffusionKind v) {
   return "?";
 }
 const char* name_of(BoundaryKind) { return "dynamic"; }
+const char* name_of(FilterModel v) {
+  switch (v) {
+    case FilterModel::None: return "none";
+    case FilterModel::Shepard: return "shepard";
+    case FilterModel::Mls: return "mls";
+  }
+  return "?";
+}
 
 namespace {
 
@@ -453,6 +461,14 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
       dd.delta = ds->real("delta", 0.1, 0, 1);
       ds->finish();
     }
+    if (phs->has("density_filter")) {
+      auto fs = phs->sub("density_filter");
+      auto& f = ph.density_filter;
+      f.model = fs->choice<FilterModel>("model", FilterModel::None,
+                                        choices({FilterModel::None, FilterModel::Shepard, FilterModel::Mls}));
+      f.every = static_cast<int>(fs->integer("every", 30, 1, 1000000));
+      fs->finish();
+    }
     phs->finish();
   }
   if (c.physics.c0 == 0 && c.physics.c0_coefficient == 0) c.physics.c0_coefficient = 10;
@@ -542,10 +558,12 @@ std::string resolved_case_toml(const CaseConfig& c) {
       "[physics]\nrho0 = {}  # kg/m^3\ngravity = {}  # m/s^2\ngamma = {}\nc0 = {}  # m/s\nxsph = {}\n"
       "kernel = \"{}\"\n"
       "viscosity = {{ model = \"{}\", alpha = {}, nu0 = {}, cs = {}, ci = {} }}  # nu0 in m^2/s\n"
-      "density_diffusion = {{ model = \"{}\", delta = {} }}\n\n",
+      "density_diffusion = {{ model = \"{}\", delta = {} }}\n"
+      "density_filter = {{ model = \"{}\", every = {} }}\n\n",
       c.physics.rho0, c.physics.gravity, c.physics.gamma, c.physics.c0, c.physics.xsph_epsilon,
       name_of(c.physics.kernel), name_of(v.model), v.alpha, v.nu0, v.cs, v.ci,
-      name_of(c.physics.density_diffusion.model), c.physics.density_diffusion.delta);
+      name_of(c.physics.density_diffusion.model), c.physics.density_diffusion.delta,
+      name_of(c.physics.density_filter.model), c.physics.density_filter.every);
   s += fmt::format("[time]\nend = {}  # s\ncfl = {}\nintegrator = \"{}\"\nverlet_euler_every = {}\nmax_steps = {}\n\n",
                    c.time.end, c.time.cfl, name_of(c.time.integrator), c.time.verlet_euler_every, c.time.max_steps);
   s += fmt::format("[output]\nframe_interval = {}  # s\nseries_interval = {}  # s\nframes = {}\n\n",

@@ -170,7 +170,19 @@ StepInfo Simulation<Dim>::step() {
   thermal_energy_ += info.dt * last_limits_.thermal_rate;
   time_ += info.dt;
   ++steps_;
+  if (cfg_.physics.density_filter.model != FilterModel::None && steps_ % cfg_.physics.density_filter.every == 0)
+    apply_density_filter();
   return info;
+}
+
+template <int Dim>
+void Simulation<Dim>::apply_density_filter() {
+  const bool history = std::visit([](const auto& i) { return i.keeps_history; }, integrator_);
+  sort_by_cell(history);
+  rates_valid_ = false;
+  const FilterKind kind = cfg_.physics.density_filter.model == FilterModel::Mls ? FilterKind::Mls : FilterKind::Shepard;
+  // p is transient (refreshed before it is read): a free buffer for the filter.
+  std::visit([&](const auto& kernel) { filter_density<Dim>(*P_, cells_, kernel, kind, P_->p); }, kernel_);
 }
 
 template <int Dim>

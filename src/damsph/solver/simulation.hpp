@@ -14,6 +14,7 @@
 #include "damsph/kernels/kernels.hpp"
 #include "damsph/nsearch/cell_list.hpp"
 #include "damsph/physics/density_diffusion.hpp"
+#include "damsph/physics/density_filter.hpp"
 #include "damsph/physics/eos.hpp"
 #include "damsph/physics/rates.hpp"
 #include "damsph/physics/viscosity.hpp"
@@ -94,6 +95,8 @@ class Simulation {
   Box domain_;
   CellList<Dim> cells_;
   void sort_by_cell(bool keep_step_state);
+
+  void apply_density_filter();
 
   std::vector<std::uint32_t> perm_, cell_scratch_;
   RateParams rate_params_;
