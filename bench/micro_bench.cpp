@@ -33,11 +33,16 @@ static std::array<std::vector<Real>, 2> lattice(std::size_t side, Real dx) {
   return x;
 }
 
+// A cell list over a side x side jittered lattice (h = 1.41 dx).
+static CellList<2> grid(std::size_t side, Real dx) {
+  return CellList<2>(Vec<2>{{0, 0}}, Vec<2>{{side * dx, side * dx}}, 2.82 * dx);
+}
+
 static void BM_CellListBuild(benchmark::State& st) {
   const auto side = static_cast<std::size_t>(st.range(0));
   const Real dx = 0.01;
   auto x = lattice(side, dx);
-  CellList<2> cl(Vec<2>{{0, 0}}, Vec<2>{{side * dx, side * dx}}, 2.82 * dx);
+  auto cl = grid(side, dx);
   PositionsView<2> X{x[0], x[1]};
   std::vector<std::uint32_t> perm, cells;
   for (auto _ : st) cl.build(X, perm, cells);
@@ -49,7 +54,7 @@ static void BM_NeighbourSweep(benchmark::State& st) {
   const auto side = static_cast<std::size_t>(st.range(0));
   const Real dx = 0.01;
   auto x = lattice(side, dx);
-  CellList<2> cl(Vec<2>{{0, 0}}, Vec<2>{{side * dx, side * dx}}, 2.82 * dx);
+  auto cl = grid(side, dx);
   PositionsView<2> X{x[0], x[1]};
   std::vector<std::uint32_t> perm, cells;
   cl.build(X, perm, cells);

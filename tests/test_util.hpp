@@ -31,4 +31,23 @@ inline CaseConfig case_from_text(const std::string& text, const std::vector<std:
   return read_case(file.string(), sets);
 }
 
+// A 2D tank 0.5 m x 0.3 m of still water 0.2 m deep, dx = 0.01 m, 1 s.
+inline const char* still_water_2d_case() {
+  return R"(
+[case]
+name = "still2d"
+dimension = 2
+[tank]
+min = [0.0, 0.0]
+max = [0.5, 0.3]
+[[fluid]]
+min = [0.0, 0.0]
+max = [0.5, 0.2]
+[particles]
+dx = 0.01
+[time]
+end = 1.0
+)";
+}
+
 }  // namespace damsph::test

@@ -13,21 +13,6 @@
 using namespace damsph;
 
 namespace {
-const char* kStill = R"(
-[case]
-name = "still"
-dimension = 2
-[tank]
-min = [0.0, 0.0]
-max = [0.5, 0.3]
-[[fluid]]
-min = [0.0, 0.0]
-max = [0.5, 0.2]
-[particles]
-dx = 0.01
-[time]
-end = 1.0
-)";
 
 // Standard deviation of the particle pressure about the best hydrostatic
 // line p = p0 - s z, over the fluid below 3/4 of the depth.
@@ -49,7 +34,7 @@ double pressure_noise(Simulation<2>& sim) {
 }
 
 double still_water_noise(const std::string& model) {
-  Simulation<2> sim(test::case_from_text(kStill, {"physics.density_diffusion.model=" + model}));
+  Simulation<2> sim(test::case_from_text(test::still_water_2d_case(), {"physics.density_diffusion.model=" + model}));
   double sum = 0;
   int samples = 0;
   while (sim.time() < 1.0 - 1e-12) {

@@ -100,21 +100,7 @@ void run_still_water(const CaseConfig& c, double gradient_tolerance) {
 }  // namespace
 
 TEST(StillWater, Tank2D) {
-  const auto c = test::case_from_text(R"(
-[case]
-name = "still2d"
-dimension = 2
-[tank]
-min = [0.0, 0.0]
-max = [0.5, 0.3]
-[[fluid]]
-min = [0.0, 0.0]
-max = [0.5, 0.2]
-[particles]
-dx = 0.01
-[time]
-end = 1.0
-)");
+  const auto c = test::case_from_text(test::still_water_2d_case());
   run_still_water<2>(c, 0.10);
 }
 
