@@ -41,6 +41,15 @@ void for_each_particle(std::size_t n, F&& f) {
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) f(i);
 }
+
+// Stores a particle's new density, walls floored at rho_floor; true for a
+// fluid particle (which then moves).
+template <int Dim>
+bool store_density(Particles<Dim>& P, std::size_t i, Real rho, Real rho_floor) {
+  const bool fluid = P.is_fluid(i);
+  P.rho[i] = fluid ? rho : std::max(rho, rho_floor);
+  return fluid;
+}
 }  // namespace detail
 
 class PredictorCorrector {
@@ -74,15 +83,11 @@ class PredictorCorrector {
   void advance(Particles<Dim>& P, Real dt) const {
     detail::for_each_particle(P.size(), [&](std::size_t i) {
       const Real rho = P.rho0[i] + dt * P.drho[i];
-      if (!P.is_fluid(i)) {
-        P.rho[i] = std::max(rho, rho_floor_);
-        return;
-      }
+      if (!detail::store_density(P, i, rho, rho_floor_)) return;
       for (int d = 0; d < Dim; ++d) {
         P.x[d][i] = P.x0[d][i] + dt * (P.v[d][i] + P.xsph[d][i]);
         P.v[d][i] = P.v0[d][i] + dt * P.acc[d][i];
       }
-      P.rho[i] = rho;
     });
   }
   Real rho_floor_;
@@ -101,31 +106,23 @@ class Symplectic {
     detail::for_each_particle(P.size(), [&](std::size_t i) {
       P.rho0[i] = P.rho[i];
       const Real rho = P.rho[i] + h * P.drho[i];
-      if (!P.is_fluid(i)) {
-        P.rho[i] = std::max(rho, rho_floor_);
-        return;
-      }
+      if (!detail::store_density(P, i, rho, rho_floor_)) return;
       for (int d = 0; d < Dim; ++d) {
         P.v0[d][i] = P.v[d][i];
         P.x[d][i] += h * (P.v[d][i] + P.xsph[d][i]);
         P.v[d][i] += h * P.acc[d][i];
       }
-      P.rho[i] = rho;
     });
     rates();  // F^{n+1/2}
     detail::for_each_particle(P.size(), [&](std::size_t i) {
       const Real e = dt * P.drho[i] / P.rho[i];
       const Real rho = P.rho0[i] * (2 + e) / (2 - e);
-      if (!P.is_fluid(i)) {
-        P.rho[i] = std::max(rho, rho_floor_);
-        return;
-      }
+      if (!detail::store_density(P, i, rho, rho_floor_)) return;
       for (int d = 0; d < Dim; ++d) {
         const Real xs = P.xsph[d][i];
         P.v[d][i] = P.v0[d][i] + dt * P.acc[d][i];
         P.x[d][i] += h * (P.v[d][i] + xs);
       }
-      P.rho[i] = rho;
     });
   }
 
@@ -149,10 +146,7 @@ class Verlet {
       const Real base_rho = euler ? P.rho[i] : P.rho0[i];
       P.rho0[i] = P.rho[i];
       const Real rho = base_rho + k * P.drho[i];
-      if (!P.is_fluid(i)) {
-        P.rho[i] = std::max(rho, rho_floor_);
-        return;
-      }
+      if (!detail::store_density(P, i, rho, rho_floor_)) return;
       for (int d = 0; d < Dim; ++d) {
         const Real v_n = P.v[d][i];
         const Real base_v = euler ? v_n : P.v0[d][i];
@@ -160,7 +154,6 @@ class Verlet {
         P.v[d][i] = base_v + k * P.acc[d][i];
         P.v0[d][i] = v_n;
       }
-      P.rho[i] = rho;
     });
   }
 
@@ -192,29 +185,21 @@ class Beeman {
       P.drho_n[i] = P.drho[i];
       P.rho0[i] = P.rho[i];
       const Real rho = P.rho[i] + 0.5 * dt * (3 * P.drho[i] - P.drho_prev[i]);
-      if (!P.is_fluid(i)) {
-        P.rho[i] = std::max(rho, rho_floor_);
-        return;
-      }
+      if (!detail::store_density(P, i, rho, rho_floor_)) return;
       for (int d = 0; d < Dim; ++d) {
         const Real fn = P.acc[d][i], fp = P.acc_prev[d][i];
         P.v0[d][i] = P.v[d][i];
         P.x[d][i] += dt * (P.v[d][i] + P.xsph[d][i]) + dt * dt / 6 * (4 * fn - fp);
         P.v[d][i] += 0.5 * dt * (3 * fn - fp);
       }
-      P.rho[i] = rho;
     });
     rates();  // F^{n+1} at the predicted state
     detail::for_each_particle(P.size(), [&](std::size_t i) {
       const Real rho = P.rho0[i] + dt / 12 * (5 * P.drho[i] + 8 * P.drho_n[i] - P.drho_prev[i]);
       P.drho_prev[i] = P.drho_n[i];
-      if (P.is_fluid(i)) {
+      if (detail::store_density(P, i, rho, rho_floor_))
         for (int d = 0; d < Dim; ++d)
           P.v[d][i] = P.v0[d][i] + dt / 12 * (5 * P.acc[d][i] + 8 * P.acc_n[d][i] - P.acc_prev[d][i]);
-        P.rho[i] = rho;
-      } else {
-        P.rho[i] = std::max(rho, rho_floor_);
-      }
       for (int d = 0; d < Dim; ++d) P.acc_prev[d][i] = P.acc_n[d][i];
     });
   }
