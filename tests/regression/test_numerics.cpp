@@ -4,7 +4,7 @@
 //    of the hydrostatic density gradient distorts the profile itself;
 //  - total energy (kinetic + potential + thermal) of a 2D dam break with
 //    artificial viscosity changes by less than 1 % over 1 s, every integrator;
-//  - no particle crosses a wall in a 2 s dam break.
+//  - no particle crosses a wall in a 2 s dam break, with either boundary method.
 #include <gtest/gtest.h>
 
 #include "damsph/solver/simulation.hpp"
@@ -60,11 +60,13 @@ TEST(DensityDiffusion, CutsStillWaterPressureNoise) {
   EXPECT_GT(none / ft, 5.0);
 }
 
-class EnergyTest : public ::testing::TestWithParam<std::string> {};
+// (integrator, boundary method)
+class EnergyTest : public ::testing::TestWithParam<std::pair<std::string, std::string>> {};
 
 TEST_P(EnergyTest, DamBreakTotalEnergyWithinOnePercentOverOneSecond) {
   const auto c = read_case((test::source_dir() / "cases/2d/dam_break_1a.toml").string(),
-                           {"particles.dx=0.02", "time.integrator=" + GetParam(), "time.end=2.0"});
+                           {"particles.dx=0.02", "time.integrator=" + GetParam().first, "time.end=2.0",
+                            "boundary.model=" + GetParam().second});
   Simulation<2> sim(c);
   auto total = [&] {
     const auto& P = sim.particles();
@@ -86,13 +88,15 @@ TEST_P(EnergyTest, DamBreakTotalEnergyWithinOnePercentOverOneSecond) {
       if (P.is_fluid(i)) ke += 0.5 * P.mass * dot(P.vel(i), P.vel(i));
     ke_max = std::max(ke_max, ke);
   }
-  std::printf("%s: total energy change over 1 s %.4f %% (peak kinetic energy %.1f J/m of %.1f J/m)\n",
-              GetParam().c_str(), 100 * (e1 / e0 - 1), ke_max, e0);
+  std::printf("%s, %s walls: total energy change over 1 s %.4f %% (peak kinetic energy %.1f J/m of %.1f J/m)\n",
+              GetParam().first.c_str(), GetParam().second.c_str(), 100 * (e1 / e0 - 1), ke_max, e0);
   EXPECT_LT(std::abs(e1 / e0 - 1), 0.01);
   EXPECT_GT(ke_max, 0.02 * e0);  // the water really moved
   EXPECT_EQ(sim.leaked_count(), 0u) << "particles crossed a wall";
   EXPECT_EQ(sim.fluid_count(), sim.initial_fluid_count());
 }
 
-INSTANTIATE_TEST_SUITE_P(AllIntegrators, EnergyTest,
-                         ::testing::Values("predictor_corrector", "symplectic", "verlet", "beeman"));
+INSTANTIATE_TEST_SUITE_P(AllIntegratorsAndWalls, EnergyTest,
+                         ::testing::Values(std::pair{"predictor_corrector", "dynamic"}, std::pair{"symplectic", "dynamic"},
+                                           std::pair{"verlet", "dynamic"}, std::pair{"beeman", "dynamic"},
+                                           std::pair{"predictor_corrector", "mdbc"}, std::pair{"symplectic", "mdbc"}));

@@ -119,3 +119,32 @@ dx = 0.01
   std::sort(ids.begin(), ids.end());
   EXPECT_EQ(std::adjacent_find(ids.begin(), ids.end()), ids.end());
 }
+
+TEST(TankWalls, CartesianLayoutMatchesTheFluidLattice) {
+  TankConfig t;
+  t.interior.lo = {0, 0, 0};
+  t.interior.hi = {0.5, 0.3, 0};
+  t.open[1][1] = true;
+  const Real dx = 0.01;
+  const auto w = tank_walls<2>(t, dx, 3, WallLayout::Cartesian);
+  for (const auto& x : w) {
+    const Real depth = std::max({-x[0], x[0] - 0.5, -x[1]});
+    // Depths (k + 1/2) dx and coordinates on the fluid's (i + 1/2) dx lattice.
+    EXPECT_NEAR(std::fmod(depth / dx + 1e-9, 1.0), 0.5, 1e-6) << depth;
+    EXPECT_NEAR(std::fmod(x[0] / dx + 100.5 + 1e-9, 1.0), 0.0, 1e-6);
+  }
+  // Floor 50 + 2*3 corner columns wide, 3 deep; side walls 30 high, 3 deep each.
+  EXPECT_EQ(w.size(), static_cast<std::size_t>(3 * (50 + 6) + 2 * 3 * 30));
+}
+
+TEST(TankWalls, GhostNodesMirrorThroughFacesAndCorners) {
+  TankConfig t;
+  t.interior.lo = {0, 0, 0};
+  t.interior.hi = {1.0, 0.5, 0};
+  const Vec<2> floor_p{{0.3, -0.015}}, corner{{-0.005, -0.025}};
+  const auto g1 = ghost_offset<2>(t, floor_p), g2 = ghost_offset<2>(t, corner);
+  EXPECT_DOUBLE_EQ(g1[0], 0.0);
+  EXPECT_DOUBLE_EQ(floor_p[1] + g1[1], 0.015);  // mirrored through z = 0
+  EXPECT_DOUBLE_EQ(corner[0] + g2[0], 0.005);   // through the corner point
+  EXPECT_DOUBLE_EQ(corner[1] + g2[1], 0.025);
+}

@@ -127,5 +127,6 @@ INSTANTIATE_TEST_SUITE_P(
                       "physics.viscosity.model=laminar_sps", "physics.density_diffusion.model=molteni_colagrossi",
                       "physics.density_diffusion.model=fourtakas", "time.integrator=symplectic",
                       "time.integrator=verlet", "time.integrator=beeman", "particles.lattice=staggered",
-                      "physics.density_filter.model=shepard", "physics.density_filter.model=mls"));
+                      "physics.density_filter.model=shepard", "physics.density_filter.model=mls",
+                      "boundary.model=mdbc"));
 #endif

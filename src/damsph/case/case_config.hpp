@@ -57,7 +57,8 @@ enum class IntegratorKind { PredictorCorrector, Symplectic, Verlet, Beeman };
 enum class KernelKind { Wendland, CubicSpline, Quadratic, Gaussian };
 enum class ViscosityKind { Artificial, Laminar, LaminarSps };
 enum class DiffusionKind { None, MolteniColagrossi, Fourtakas };
-enum class BoundaryKind { Dynamic };
+enum class BoundaryKind { Dynamic, Mdbc };
+enum class WallLayout { Staggered, Cartesian };
 
 // Case-file names of the choices (also used in the resolved case).
 const char* name_of(Lattice);
@@ -66,6 +67,7 @@ const char* name_of(KernelKind);
 const char* name_of(ViscosityKind);
 const char* name_of(DiffusionKind);
 const char* name_of(BoundaryKind);
+const char* name_of(WallLayout);
 
 struct ViscosityConfig {
   ViscosityKind model = ViscosityKind::Artificial;
@@ -109,7 +111,8 @@ struct ParticlesConfig {
 
 struct BoundaryConfig {
   BoundaryKind model = BoundaryKind::Dynamic;
-  int layers = 2;            // staggered layers, dx/2 apart
+  int layers = 2;            // dynamic, mdbc: wall layers (default 2 dynamic, 3 mdbc)
+  WallLayout layout = WallLayout::Staggered;  // default staggered (dynamic), cartesian (mdbc)
 };
 
 struct TimeConfig {

@@ -50,7 +50,14 @@ const char* name_of(DiffusionKind v) {
   }
   return "?";
 }
-const char* name_of(BoundaryKind) { return "dynamic"; }
+const char* name_of(BoundaryKind v) {
+  switch (v) {
+    case BoundaryKind::Dynamic: return "dynamic";
+    case BoundaryKind::Mdbc: return "mdbc";
+  }
+  return "?";
+}
+const char* name_of(WallLayout v) { return v == WallLayout::Staggered ? "staggered" : "cartesian"; }
 const char* name_of(FilterModel v) {
   switch (v) {
     case FilterModel::None: return "none";
@@ -422,8 +429,13 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
   }
 
   if (auto bs = top.sub("boundary")) {
-    c.boundary.model = bs->choice<BoundaryKind>("model", BoundaryKind::Dynamic, choices({BoundaryKind::Dynamic}));
-    c.boundary.layers = static_cast<int>(bs->integer("layers", 2, 1, 8));
+    c.boundary.model = bs->choice<BoundaryKind>(
+        "model", BoundaryKind::Dynamic, choices({BoundaryKind::Dynamic, BoundaryKind::Mdbc}));
+    // mDBC wants walls as deep as the kernel support, at the fluid's number density.
+    const bool mdbc = c.boundary.model == BoundaryKind::Mdbc;
+    c.boundary.layers = static_cast<int>(bs->integer("layers", mdbc ? 3 : 2, 1, 8));
+    c.boundary.layout = bs->choice<WallLayout>("layout", mdbc ? WallLayout::Cartesian : WallLayout::Staggered,
+                                               choices({WallLayout::Staggered, WallLayout::Cartesian}));
     bs->finish();
   }
 
@@ -552,7 +564,8 @@ std::string resolved_case_toml(const CaseConfig& c) {
   s += fmt::format("[wet_bed]\ndepth = {}  # m\n\n", c.wet_bed_depth);
   s += fmt::format("[particles]\ndx = {}  # m\nlattice = \"{}\"\nh_over_dx = {}\n\n", c.particles.dx,
                    name_of(c.particles.lattice), c.particles.h_over_dx);
-  s += fmt::format("[boundary]\nmodel = \"{}\"\nlayers = {}\n\n", name_of(c.boundary.model), c.boundary.layers);
+  s += fmt::format("[boundary]\nmodel = \"{}\"\nlayers = {}\nlayout = \"{}\"\n\n", name_of(c.boundary.model),
+                   c.boundary.layers, name_of(c.boundary.layout));
   const auto& v = c.physics.viscosity;
   s += fmt::format(
       "[physics]\nrho0 = {}  # kg/m^3\ngravity = {}  # m/s^2\ngamma = {}\nc0 = {}  # m/s\nxsph = {}\n"

@@ -117,6 +117,16 @@ void Particles<Dim>::enable_history() {
 }
 
 template <int Dim>
+void Particles<Dim>::enable_ghosts() {
+  if (ghosts_) return;
+  ghosts_ = true;
+  std::vector<std::vector<Real>*> c;
+  for (auto& a : ghost) c.push_back(&a);
+  registry.add_real("ghost_offset", "m", "wall particle to its mirror node in the fluid", false, FieldRole::State, c);
+  registry.resize(size());
+}
+
+template <int Dim>
 std::size_t Particles<Dim>::bytes() const {
   std::size_t b = 0;
   for (const auto& f : registry.fields())

@@ -96,6 +96,13 @@ struct Particles {
   void enable_history();
   bool has_history() const { return history_; }
 
+  // Boundary geometry for mDBC: from each wall particle to its ghost node,
+  // the mirror image through the wall face (zero for fluid); empty unless
+  // enable_ghosts() registered it.
+  VecArray ghost;
+  void enable_ghosts();
+  bool has_ghosts() const { return ghosts_; }
+
   // Rates from the physics.
   VecArray acc;    // dv/dt, m/s^2
   VecArray xsph;   // XSPH velocity correction, m/s
@@ -133,6 +140,7 @@ struct Particles {
 
  private:
   bool history_ = false;
+  bool ghosts_ = false;
 };
 
 extern template struct Particles<2>;

@@ -46,7 +46,8 @@ void fill_lattice(const Box& box, Real dx, Lattice lattice, const std::function<
 }
 
 template <int Dim>
-std::vector<Vec<Dim>> tank_walls(const TankConfig& tank, Real dx, int layers) {
+std::vector<Vec<Dim>> tank_walls(const TankConfig& tank, Real dx, int layers, WallLayout layout) {
+  const bool staggered = layout == WallLayout::Staggered;
   const Box& b = tank.interior;
   // Per axis and lattice type: node coordinates with their depth outside the
   // interior (0 inside) and the side they lie beyond. Outside nodes are
@@ -59,20 +60,22 @@ std::vector<Vec<Dim>> tank_walls(const TankConfig& tank, Real dx, int layers) {
   for (int d = 0; d < Dim; ++d) {
     const long n = count_nodes(b.lo[d], b.hi[d], dx);
     const Real start = b.lo[d] + 0.5 * ((b.hi[d] - b.lo[d]) - static_cast<Real>(n) * dx);
-    for (int type = 0; type < 2; ++type) {
+    for (int type = 0; type < (staggered ? 2 : 1); ++type) {
       auto& nodes = axis[static_cast<std::size_t>(d)][static_cast<std::size_t>(type)];
       const long inner = type == 0 ? n : n + 1;
       for (long i = 0; i < inner; ++i)
         nodes.push_back({start + (static_cast<Real>(i) + (type == 0 ? 0.5 : 0.0)) * dx, 0, -1});
-      for (int k = type; k < layers; k += 2) {  // layer k at depth (k+1) dx/2
-        const Real depth = (k + 1) * 0.5 * dx;
+      // Staggered: layer k at depth (k+1) dx/2, alternating lattices.
+      // Cartesian: layer k at depth (k + 1/2) dx, the fluid's own lattice.
+      for (int k = staggered ? type : 0; k < layers; k += staggered ? 2 : 1) {
+        const Real depth = staggered ? (k + 1) * 0.5 * dx : (k + 0.5) * dx;
         nodes.push_back({b.lo[d] - depth, depth, 0});
         nodes.push_back({b.hi[d] + depth, depth, 1});
       }
     }
   }
   std::vector<Vec<Dim>> out;
-  for (int type = 0; type < 2; ++type) {
+  for (int type = 0; type < (staggered ? 2 : 1); ++type) {
     std::array<std::size_t, 3> cnt{1, 1, 1};
     for (int d = 0; d < Dim; ++d) cnt[static_cast<std::size_t>(d)] = axis[static_cast<std::size_t>(d)][static_cast<std::size_t>(type)].size();
     for (std::size_t k = 0; k < cnt[2]; ++k)
@@ -91,11 +94,21 @@ std::vector<Vec<Dim>> tank_walls(const TankConfig& tank, Real dx, int layers) {
           if (open || depth == 0) continue;
           // The deepest axis fixes the layer; its parity must match the lattice type.
           const long layer = std::lround(depth / (0.5 * dx)) - 1;
-          if (layer % 2 != type) continue;
+          if (staggered && layer % 2 != type) continue;
           out.push_back(x);
         }
   }
   return out;
+}
+
+template <int Dim>
+Vec<Dim> ghost_offset(const TankConfig& tank, const Vec<Dim>& x) {
+  Vec<Dim> g{};
+  for (int d = 0; d < Dim; ++d) {
+    if (x[d] < tank.interior.lo[d]) g[d] = 2 * (tank.interior.lo[d] - x[d]);
+    if (x[d] > tank.interior.hi[d]) g[d] = 2 * (tank.interior.hi[d] - x[d]);
+  }
+  return g;
 }
 
 template <int Dim>
@@ -135,9 +148,10 @@ void build_particles(const CaseConfig& c, Particles<Dim>& P) {
       fluid.push_back(x);
     });
   }
-  const auto walls = tank_walls<Dim>(c.tank, dx, c.boundary.layers);
+  const auto walls = tank_walls<Dim>(c.tank, dx, c.boundary.layers, c.boundary.layout);
 
   const std::size_t n = fluid.size() + walls.size();
+  if (c.boundary.model == BoundaryKind::Mdbc) P.enable_ghosts();
   P.resize(n);
   P.mass = c.physics.rho0 * std::pow(dx, Dim);
   const TaitEos eos(c.physics.rho0, c.physics.c0, c.physics.gamma);
@@ -153,13 +167,19 @@ void build_particles(const CaseConfig& c, Particles<Dim>& P) {
     const Real surface = surface_height<Dim>(c, x);
     P.rho[i] = std::isfinite(surface) ? eos.hydrostatic_density(surface - x[vz], c.physics.gravity) : c.physics.rho0;
     P.p[i] = eos.pressure(P.rho[i]);
+    if (P.has_ghosts()) {
+      const Vec<Dim> g = is_fluid ? Vec<Dim>{} : ghost_offset<Dim>(c.tank, x);
+      for (int d = 0; d < Dim; ++d) P.ghost[d][i] = g[d];
+    }
   }
 }
 
 template <int Dim>
 Box particle_domain(const CaseConfig& c) {
   Box b = c.tank.interior;
-  const Real thick = c.boundary.layers * 0.5 * c.particles.dx + c.particles.dx;
+  const Real per_layer = c.boundary.layout == WallLayout::Staggered ? 0.5 : 1.0;
+  const Real walls = c.boundary.layers * per_layer * c.particles.dx;
+  const Real thick = walls + c.particles.dx;
   for (int d = 0; d < Dim; ++d) {
     const Real extent = c.tank.interior.hi[d] - c.tank.interior.lo[d];
     const Real open_margin = 0.5 * extent + 2 * c.h;
@@ -171,8 +191,9 @@ Box particle_domain(const CaseConfig& c) {
 
 #define DAMSPH_INSTANTIATE(D)                                                                                   \
   template void fill_lattice<D>(const Box&, Real, Lattice, const std::function<void(const Vec<D>&)>&);         \
-  template std::vector<Vec<D>> tank_walls<D>(const TankConfig&, Real, int);                                     \
+  template std::vector<Vec<D>> tank_walls<D>(const TankConfig&, Real, int, WallLayout);                         \
   template Real surface_height<D>(const CaseConfig&, const Vec<D>&);                                            \
+  template Vec<D> ghost_offset<D>(const TankConfig&, const Vec<D>&);                                           \
   template void build_particles<D>(const CaseConfig&, Particles<D>&);                                           \
   template Box particle_domain<D>(const CaseConfig&);
 DAMSPH_INSTANTIATE(2)

@@ -20,13 +20,20 @@ namespace damsph {
 template <int Dim>
 void fill_lattice(const Box& box, Real dx, Lattice lattice, const std::function<void(const Vec<Dim>&)>& emit);
 
-// Boundary particles of the tank. Layer k (k = 0 .. layers-1) lies at depth
-// (k+1) dx/2 outside the interior face; even layers sit on the fluid's
-// lattice (offsets (i+1/2) dx), odd layers on the lattice shifted by dx/2,
-// which staggers neighbouring layers and closes the corners. Open sides
-// get no wall.
+// Boundary particles of the tank. Staggered layout: layer k (k = 0 ..
+// layers-1) lies at depth (k+1) dx/2 outside the interior face; even layers
+// sit on the fluid's lattice (offsets (i+1/2) dx), odd layers on the lattice
+// shifted by dx/2, which staggers neighbouring layers and closes the
+// corners. Cartesian layout: layer k at depth (k+1/2) dx on the fluid's
+// lattice, the same number density as the fluid. Open sides get no wall.
 template <int Dim>
-std::vector<Vec<Dim>> tank_walls(const TankConfig& tank, Real dx, int layers);
+std::vector<Vec<Dim>> tank_walls(const TankConfig& tank, Real dx, int layers, WallLayout layout = WallLayout::Staggered);
+
+// For each wall particle position, the offset to its mirror image through
+// the tank's wall faces (per axis beyond a face: 2 (face - x)); corners
+// mirror through the corner. Used by mDBC for its ghost nodes.
+template <int Dim>
+Vec<Dim> ghost_offset(const TankConfig& tank, const Vec<Dim>& x);
 
 // Height of the still-water surface above the horizontal position of x (the
 // highest fluid block or the wet bed over it), or -inf where there is none.

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <utility>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -20,6 +21,9 @@ namespace damsph {
 
 template <int Dim>
 using PositionsView = std::array<std::span<const Real>, Dim>;
+
+// "Leave no particle out" for for_each_near().
+inline constexpr std::size_t no_skip = static_cast<std::size_t>(-1);
 
 template <int Dim>
 class CellList {
@@ -77,11 +81,16 @@ class CellList {
   template <class F>
   void for_each_neighbor(const PositionsView<Dim>& x, std::size_t i, F&& f) const {
     Vec<Dim> xi;
+    for (int d = 0; d < Dim; ++d) xi[d] = x[d][i];
+    for_each_near(x, xi, i, std::forward<F>(f));
+  }
+
+  // The same for an arbitrary point p (skip: an index to leave out, or
+  // no_skip): f(j, p - x_j, r2).
+  template <class F>
+  void for_each_near(const PositionsView<Dim>& x, const Vec<Dim>& p, std::size_t skip, F&& f) const {
     std::array<std::int64_t, Dim> ci;
-    for (int d = 0; d < Dim; ++d) {
-      xi[d] = x[d][i];
-      ci[d] = cell_coord(xi[d], d);
-    }
+    for (int d = 0; d < Dim; ++d) ci[d] = cell_coord(p[d], d);
     const Real r2max = radius_ * radius_;
     const std::int64_t x_lo = std::max<std::int64_t>(ci[0] - 1, 0);
     const std::int64_t x_hi = std::min<std::int64_t>(ci[0] + 1, n_[0] - 1);
@@ -89,11 +98,11 @@ class CellList {
       const auto b = cell_start_[static_cast<std::size_t>(row_offset + x_lo)];
       const auto e = cell_start_[static_cast<std::size_t>(row_offset + x_hi + 1)];
       for (std::uint32_t j = b; j < e; ++j) {
-        if (j == i) continue;
+        if (j == skip) continue;
         Vec<Dim> dx;
         Real r2 = 0;
         for (int d = 0; d < Dim; ++d) {
-          dx[d] = xi[d] - x[d][j];
+          dx[d] = p[d] - x[d][j];
           r2 += dx[d] * dx[d];
         }
         if (r2 < r2max) f(static_cast<std::size_t>(j), dx, r2);
@@ -129,13 +138,19 @@ class BruteForceNeighbors {
   explicit BruteForceNeighbors(Real radius) : radius_(radius) {}
   template <class F>
   void for_each_neighbor(const PositionsView<Dim>& x, std::size_t i, F&& f) const {
+    Vec<Dim> xi;
+    for (int d = 0; d < Dim; ++d) xi[d] = x[d][i];
+    for_each_near(x, xi, i, std::forward<F>(f));
+  }
+  template <class F>
+  void for_each_near(const PositionsView<Dim>& x, const Vec<Dim>& p, std::size_t skip, F&& f) const {
     const Real r2max = radius_ * radius_;
     for (std::size_t j = 0; j < x[0].size(); ++j) {
-      if (j == i) continue;
+      if (j == skip) continue;
       Vec<Dim> dx;
       Real r2 = 0;
       for (int d = 0; d < Dim; ++d) {
-        dx[d] = x[d][i] - x[d][j];
+        dx[d] = p[d] - x[d][j];
         r2 += dx[d] * dx[d];
       }
       if (r2 < r2max) f(j, dx, r2);

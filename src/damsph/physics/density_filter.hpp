@@ -17,42 +17,13 @@
 #include <vector>
 
 #include "damsph/core/particles.hpp"
+#include "damsph/core/small_matrix.hpp"
 #include "damsph/nsearch/cell_list.hpp"
 
 namespace damsph {
 
 enum class FilterKind { None, Shepard, Mls };
 
-namespace detail {
-// Solves the small symmetric system A x = e_0 by Gaussian elimination with
-// partial pivoting; false if A is (near) singular.
-template <int N>
-bool solve_first_column(std::array<std::array<Real, N>, N> A, std::array<Real, N>& x) {
-  std::array<Real, N> b{};
-  b[0] = 1;
-  Real scale = 0;
-  for (int i = 0; i < N; ++i) scale = std::max(scale, std::abs(A[i][i]));
-  for (int c = 0; c < N; ++c) {
-    int p = c;
-    for (int r = c + 1; r < N; ++r)
-      if (std::abs(A[r][c]) > std::abs(A[p][c])) p = r;
-    if (std::abs(A[p][c]) < 1e-10 * scale) return false;
-    std::swap(A[p], A[c]);
-    std::swap(b[p], b[c]);
-    for (int r = c + 1; r < N; ++r) {
-      const Real f = A[r][c] / A[c][c];
-      for (int k = c; k < N; ++k) A[r][k] -= f * A[c][k];
-      b[r] -= f * b[c];
-    }
-  }
-  for (int r = N - 1; r >= 0; --r) {
-    Real s = b[r];
-    for (int k = r + 1; k < N; ++k) s -= A[r][k] * x[k];
-    x[r] = s / A[r][r];
-  }
-  return true;
-}
-}  // namespace detail
 
 // Writes the filtered fluid densities into P.rho. `scratch` holds the new
 // values until all are computed (a gather must read the old ones).
@@ -91,8 +62,9 @@ void filter_density(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel
           for (int j = 0; j < N; ++j) A[i][j] += v * e[i] * e[j];
       }
     });
-    std::array<Real, N> beta{};
-    if (kind == FilterKind::Mls && detail::solve_first_column<N>(A, beta)) {
+    std::array<Real, N> beta{}, e0{};
+    e0[0] = 1;
+    if (kind == FilterKind::Mls && solve_small<N>(A, e0, beta)) {
       Real rho = m * w0 * beta[0];
       nb.for_each_neighbor(X, a, [&](std::size_t b, const Vec<Dim>& dx, Real r2) {
         if (!P.is_fluid(b)) return;

@@ -25,6 +25,7 @@
 
 #include "damsph/core/particles.hpp"
 #include "damsph/nsearch/cell_list.hpp"
+#include "damsph/physics/boundary.hpp"
 #include "damsph/physics/eos.hpp"
 #include "damsph/physics/pair.hpp"
 
@@ -42,6 +43,7 @@ struct RateParams {
   Real gravity = 9.81;   // m/s^2 along -z
   Real xsph_eps = 0.5;
   Real h = 0;            // m
+  WallTreatment walls = WallTreatment::Dynamic;
 };
 
 // Particles per block of the parallel loop: each block is summed by one
@@ -72,6 +74,9 @@ RateLimits compute_rates(Particles<Dim>& P, const Neighbors& nb, const Kernel& k
   Real dtcv = std::numeric_limits<Real>::infinity();
   const std::size_t blocks = (n + rate_block - 1) / rate_block;
   std::vector<Real> block_heat(blocks, 0);
+  // Wall particles integrate continuity only as dynamic boundaries; mDBC
+  // sets their density from the ghost nodes.
+  const bool wall_continuity = prm.walls == WallTreatment::Dynamic;
 
   // Dynamic blocks: wall particles are cheap and cluster in index ranges.
   // Each particle's sums do not depend on which thread computes them.
@@ -90,6 +95,11 @@ RateLimits compute_rates(Particles<Dim>& P, const Neighbors& nb, const Kernel& k
       Real drho = 0;
       Real de = 0;
       Real visc_max = 0;
+      if (!fluid_a && !wall_continuity) {
+        P.drho[i] = 0;
+        for (int d = 0; d < Dim; ++d) P.acc[d][i] = P.xsph[d][i] = 0;
+        continue;
+      }
 
       nb.for_each_neighbor(X, i, [&](std::size_t j, const Vec<Dim>& dx, Real r2) {
         const bool fluid_b = P.kind[j] == fluid;

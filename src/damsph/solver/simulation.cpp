@@ -80,7 +80,10 @@ Simulation<Dim>::Simulation(const CaseConfig& c)
   build_particles<Dim>(cfg_, *P_);
   if (std::holds_alternative<Beeman>(integrator_)) P_->enable_history();
   initial_fluid_ = fluid_count();
-  rate_params_ = {c.physics.gravity, c.physics.xsph_epsilon, c.h};
+  rate_params_.gravity = c.physics.gravity;
+  rate_params_.xsph_eps = c.physics.xsph_epsilon;
+  rate_params_.h = c.h;
+  rate_params_.walls = c.boundary.model == BoundaryKind::Mdbc ? WallTreatment::Mdbc : WallTreatment::Dynamic;
 }
 
 template <int Dim>
@@ -126,6 +129,7 @@ RateLimits Simulation<Dim>::evaluate_rates(bool keep_step_state) {
   rates_valid_ = true;
   return std::visit(
       [&](const auto& kernel, auto& visc, const auto& diffusion) {
+        if (rate_params_.walls == WallTreatment::Mdbc) mdbc_update<Dim>(*P_, cells_, kernel, cfg_.physics.rho0);
         visc.prepare(*P_, cells_, kernel);
         return compute_rates<Dim>(*P_, cells_, kernel, visc, diffusion, eos_, rate_params_);
       },
@@ -138,7 +142,9 @@ std::vector<Vec<Dim>> Simulation<Dim>::boundary_forces() {
   rates_valid_ = false;
   refresh_pressure();
   return std::visit(
-      [&](const auto& kernel, auto& visc) { return damsph::boundary_forces<Dim>(*P_, cells_, kernel, visc, eos_); },
+      [&](const auto& kernel, auto& visc) {
+        return damsph::boundary_forces<Dim>(*P_, cells_, kernel, visc, eos_);
+      },
       kernel_, viscosity_);
 }
 

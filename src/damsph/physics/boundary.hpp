@@ -1,0 +1,74 @@
+// Boundary treatments beyond plain dynamic boundary particles.
+//
+// Modified dynamic boundary, mDBC (English et al. 2022, Comput. Part. Mech.
+// 9, 911): each wall particle b has a ghost node x_g = x_b + g_b, its mirror
+// through the wall face. The fluid density and its gradient at x_g come
+// from a first-order corrected interpolation over the fluid neighbours f
+// (V_f = m/rho_f, W and grad W taken at x_g - x_f):
+//   [ sum V W        sum V (x_f - x_g)^T W       ] [rho_g     ]   [ sum m W      ]
+//   [ sum V grad W   sum V grad W (x_f - x_g)^T  ] [grad rho_g] = [ sum m grad W ]
+// and rho_b = rho_g + (x_b - x_g) . grad rho_g, floored at rho0. Where the
+// fluid covers less than half of the kernel at the ghost (sum V W < 0.5:
+// thin films, the wave front) it falls back to Shepard, rho_g = sum m W /
+// sum V W, and below 0.1 (a dry wall) to rho0. Wall particles then
+// do not integrate continuity; velocity is no-slip (v_b = 0).
+#pragma once
+
+#include <array>
+#include <cmath>
+
+#include "damsph/core/particles.hpp"
+#include "damsph/core/small_matrix.hpp"
+#include "damsph/nsearch/cell_list.hpp"
+
+namespace damsph {
+
+enum class WallTreatment { Dynamic, Mdbc };
+
+template <int Dim, class Kernel, class Neighbors>
+void mdbc_update(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel, Real rho0) {
+  const std::size_t n = P.size();
+  PositionsView<Dim> X;
+  for (int d = 0; d < Dim; ++d) X[d] = P.x[d];
+  const Real m = P.mass;
+  constexpr int N = Dim + 1;
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::size_t b = 0; b < n; ++b) {
+    if (P.is_fluid(b)) continue;
+    Vec<Dim> xg, g;
+    for (int d = 0; d < Dim; ++d) {
+      g[d] = P.ghost[d][b];
+      xg[d] = P.x[d][b] + g[d];
+    }
+    std::array<std::array<Real, N>, N> A{};
+    std::array<Real, N> rhs{};
+    nb.for_each_near(X, xg, no_skip, [&](std::size_t f, const Vec<Dim>& d_gf, Real r2) {
+      if (!P.is_fluid(f)) return;
+      const Real r = std::sqrt(r2);
+      const Real w = kernel.W(r), gf = kernel.grad_factor(r);
+      const Real V = m / P.rho[f];
+      std::array<Real, N> row{};  // [W, grad W] at x_g - x_f
+      row[0] = w;
+      for (int d = 0; d < Dim; ++d) row[d + 1] = gf * d_gf[d];
+      for (int i = 0; i < N; ++i) {
+        A[i][0] += V * row[i];
+        for (int j = 0; j < Dim; ++j) A[i][j + 1] += V * row[i] * (-d_gf[j]);  // x_f - x_g
+        rhs[i] += m * row[i];
+      }
+    });
+    // A[0][0] = sum V W is the kernel's fluid coverage at the ghost (1 when
+    // full): the gradient is trusted only where at least half is covered.
+    Real rho = rho0;
+    std::array<Real, N> sol{};
+    if (A[0][0] > 0.5 && solve_small<N>(A, rhs, sol, 1e-3)) {
+      rho = sol[0];
+      for (int d = 0; d < Dim; ++d) rho -= g[d] * sol[d + 1];  // x_b - x_g = -g
+    } else if (A[0][0] > 0.1) {
+      rho = rhs[0] / A[0][0];
+    }
+    P.rho[b] = std::max(rho, rho0);
+  }
+}
+
+
+}  // namespace damsph
