@@ -101,6 +101,7 @@ struct PhysicsConfig {
   ViscosityConfig viscosity;
   DiffusionConfig density_diffusion;
   FilterConfig density_filter;
+  bool kernel_correction = false;  // Bonet & Lok kernel-gradient correction
 };
 
 struct ParticlesConfig {

@@ -473,6 +473,7 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
       dd.delta = ds->real("delta", 0.1, 0, 1);
       ds->finish();
     }
+    ph.kernel_correction = phs->boolean("kernel_correction", false);
     if (phs->has("density_filter")) {
       auto fs = phs->sub("density_filter");
       auto& f = ph.density_filter;
@@ -572,11 +573,12 @@ std::string resolved_case_toml(const CaseConfig& c) {
       "kernel = \"{}\"\n"
       "viscosity = {{ model = \"{}\", alpha = {}, nu0 = {}, cs = {}, ci = {} }}  # nu0 in m^2/s\n"
       "density_diffusion = {{ model = \"{}\", delta = {} }}\n"
-      "density_filter = {{ model = \"{}\", every = {} }}\n\n",
+      "density_filter = {{ model = \"{}\", every = {} }}\n"
+      "kernel_correction = {}\n\n",
       c.physics.rho0, c.physics.gravity, c.physics.gamma, c.physics.c0, c.physics.xsph_epsilon,
       name_of(c.physics.kernel), name_of(v.model), v.alpha, v.nu0, v.cs, v.ci,
       name_of(c.physics.density_diffusion.model), c.physics.density_diffusion.delta,
-      name_of(c.physics.density_filter.model), c.physics.density_filter.every);
+      name_of(c.physics.density_filter.model), c.physics.density_filter.every, c.physics.kernel_correction);
   s += fmt::format("[time]\nend = {}  # s\ncfl = {}\nintegrator = \"{}\"\nverlet_euler_every = {}\nmax_steps = {}\n\n",
                    c.time.end, c.time.cfl, name_of(c.time.integrator), c.time.verlet_euler_every, c.time.max_steps);
   s += fmt::format("[output]\nframe_interval = {}  # s\nseries_interval = {}  # s\nframes = {}\n\n",

@@ -35,8 +35,8 @@ class MolteniColagrossi {
 
   template <int Dim>
   Real drho(const PairContext<Dim>& p) const {
-    // (x_b - x_a) . grad_a W = -grad_f r^2 > 0
-    return coef_ * (p.rho_b - p.rho_a) * (-p.grad_f * p.r2) / (p.r2 + eta2_) * p.mass_b / p.rho_b;
+    // (x_b - x_a) . grad_a W > 0
+    return coef_ * (p.rho_b - p.rho_a) * (-dot(p.dx, p.grad)) / (p.r2 + eta2_) * p.mass_b / p.rho_b;
   }
 
  private:
@@ -55,7 +55,7 @@ class Fourtakas {
   Real drho(const PairContext<Dim>& p) const {
     const Real dz = p.dx[Dim - 1];  // z_a - z_b
     const Real hydro = rho0_ * (std::pow(1 + k_ * dz, inv_gamma_) - 1);
-    return coef_ * (p.rho_b - p.rho_a - hydro) * (-p.grad_f * p.r2) / (p.r2 + eta2_) * p.mass_b / p.rho_b;
+    return coef_ * (p.rho_b - p.rho_a - hydro) * (-dot(p.dx, p.grad)) / (p.r2 + eta2_) * p.mass_b / p.rho_b;
   }
 
  private:

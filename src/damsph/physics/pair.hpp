@@ -15,7 +15,7 @@ struct PairContext {
   Vec<Dim> vab;      // v_a - v_b, m/s
   Real r2;           // |dx|^2, m^2
   Real vdotr;        // vab . dx, m^2/s
-  Real grad_f;       // grad_a W_ab = grad_f * dx, 1/m^(Dim+2)
+  Vec<Dim> grad;     // grad_a W_ab, 1/m^(Dim+1) (kernel-gradient corrected when that is on)
   Real rho_a, rho_b;
   Real c_a, c_b;     // sound speeds, m/s
   Real mass_b;       // kg

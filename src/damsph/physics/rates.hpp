@@ -27,6 +27,7 @@
 #include "damsph/nsearch/cell_list.hpp"
 #include "damsph/physics/boundary.hpp"
 #include "damsph/physics/eos.hpp"
+#include "damsph/physics/kernel_correction.hpp"
 #include "damsph/physics/pair.hpp"
 
 namespace damsph {
@@ -57,7 +58,8 @@ inline constexpr std::size_t rate_block = 256;
 // conserved by the pair terms (XSPH and time stepping aside).
 template <int Dim, class Kernel, class Viscosity, class Diffusion, class Neighbors>
 RateLimits compute_rates(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel, const Viscosity& visc,
-                         const Diffusion& diffusion, const TaitEos& eos, const RateParams& prm) {
+                         const Diffusion& diffusion, const TaitEos& eos, const RateParams& prm,
+                         const KernelCorrection<Dim>* kgc = nullptr) {
   const std::size_t n = P.size();
   const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
 
@@ -110,13 +112,15 @@ RateLimits compute_rates(Particles<Dim>& P, const Neighbors& nb, const Kernel& k
         c.dx = dx;
         c.r2 = r2;
         const Real r = std::sqrt(r2);
-        c.grad_f = kernel.grad_factor(r);
+        const Real grad_f = kernel.grad_factor(r);
         c.vdotr = 0;
         for (int d = 0; d < Dim; ++d) {
           c.vab[d] = va[d] - P.v[d][j];
           c.vdotr += c.vab[d] * dx[d];
+          c.grad[d] = grad_f * dx[d];
         }
-        drho += m * c.vdotr * c.grad_f;
+        if (kgc) c.grad = kgc->apply(i, c.grad);
+        drho += m * dot(c.vab, c.grad);
         if (!fluid_a) return;
 
         const Real rho_b = P.rho[j];
@@ -128,8 +132,8 @@ RateLimits compute_rates(Particles<Dim>& P, const Neighbors& nb, const Kernel& k
         if constexpr (Diffusion::active)
           if (fluid_b) drho += diffusion.drho(c);
         Vec<Dim> da;
-        const Real s = -m * (pa + P.p[j] / (rho_b * rho_b)) * c.grad_f;
-        for (int d = 0; d < Dim; ++d) da[d] = s * dx[d];
+        const Real s = -m * (pa + P.p[j] / (rho_b * rho_b));
+        for (int d = 0; d < Dim; ++d) da[d] = s * c.grad[d];
         visc.accumulate(c, da);
         acc += da;
         de -= (fluid_b ? 0.5 : 1.0) * dot(da, c.vab);
@@ -176,7 +180,8 @@ namespace damsph {
 // neighbours, so the result does not depend on the thread count.
 template <int Dim, class Kernel, class Viscosity, class Neighbors>
 std::vector<Vec<Dim>> boundary_forces(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel,
-                                      Viscosity& visc, const TaitEos& eos) {
+                                      Viscosity& visc, const TaitEos& eos,
+                                      const KernelCorrection<Dim>* kgc = nullptr) {
   visc.prepare(P, nb, kernel);
   const std::size_t n = P.size();
   const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
@@ -198,12 +203,14 @@ std::vector<Vec<Dim>> boundary_forces(Particles<Dim>& P, const Neighbors& nb, co
       c.b = b;
       c.dx = dx_ba * Real(-1);
       c.r2 = r2;
-      c.grad_f = kernel.grad_factor(std::sqrt(r2));
+      const Real grad_f = kernel.grad_factor(std::sqrt(r2));
       c.vdotr = 0;
       for (int d = 0; d < Dim; ++d) {
         c.vab[d] = P.v[d][a] - P.v[d][b];
         c.vdotr += c.vab[d] * c.dx[d];
+        c.grad[d] = grad_f * c.dx[d];
       }
+      if (kgc) c.grad = kgc->apply(a, c.grad);
       c.rho_a = P.rho[a];
       c.rho_b = rho_b;
       c.c_a = eos.sound_speed(c.rho_a);
@@ -211,8 +218,8 @@ std::vector<Vec<Dim>> boundary_forces(Particles<Dim>& P, const Neighbors& nb, co
       c.mass_b = m;
       Vec<Dim> acc_a{};
       const Real pa = eos.pressure(c.rho_a) / (c.rho_a * c.rho_a);
-      const Real s = -m * (pa + pb) * c.grad_f;
-      for (int d = 0; d < Dim; ++d) acc_a[d] = s * c.dx[d];
+      const Real s = -m * (pa + pb);
+      for (int d = 0; d < Dim; ++d) acc_a[d] = s * c.grad[d];
       visc.accumulate(c, acc_a);
       f -= acc_a * m;  // reaction on b
     });

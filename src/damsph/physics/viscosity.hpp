@@ -40,8 +40,8 @@ class ArtificialViscosity {
     if (p.vdotr >= 0) return;
     const Real mu = h_ * p.vdotr / (p.r2 + eta2_);
     const Real pi_ab = -alpha_ * 0.5 * (p.c_a + p.c_b) * mu / (0.5 * (p.rho_a + p.rho_b));
-    const Real s = -p.mass_b * pi_ab * p.grad_f;
-    for (int d = 0; d < Dim; ++d) acc[d] += s * p.dx[d];
+    const Real s = -p.mass_b * pi_ab;
+    for (int d = 0; d < Dim; ++d) acc[d] += s * p.grad[d];
   }
 
  private:
@@ -58,8 +58,7 @@ class LaminarViscosity {
 
   template <int Dim>
   void accumulate(const PairContext<Dim>& p, Vec<Dim>& acc) const {
-    // r_ab . grad_a W_ab = grad_f r^2
-    const Real s = p.mass_b * 4 * nu0_ * p.grad_f * p.r2 / ((p.rho_a + p.rho_b) * (p.r2 + eta2_));
+    const Real s = p.mass_b * 4 * nu0_ * dot(p.dx, p.grad) / ((p.rho_a + p.rho_b) * (p.r2 + eta2_));
     for (int d = 0; d < Dim; ++d) acc[d] += s * p.vab[d];
   }
 
@@ -121,15 +120,15 @@ class LaminarSps {
     constexpr int nc = Dim * (Dim + 1) / 2;
     const Real* ta = &tau_[p.a * nc];
     const Real* tb = &tau_[p.b * nc];
-    // (tau_a/rho_a^2 + tau_b/rho_b^2) . grad W, grad W = grad_f dx
+    // (tau_a/rho_a^2 + tau_b/rho_b^2) . grad_a W
     int k = 0;
     Real sum[Dim][Dim];
     for (int i = 0; i < Dim; ++i)
       for (int j = i; j < Dim; ++j, ++k) sum[i][j] = sum[j][i] = ta[k] + tb[k];
     for (int i = 0; i < Dim; ++i) {
       Real s = 0;
-      for (int j = 0; j < Dim; ++j) s += sum[i][j] * p.dx[j];
-      acc[i] += p.mass_b * s * p.grad_f;
+      for (int j = 0; j < Dim; ++j) s += sum[i][j] * p.grad[j];
+      acc[i] += p.mass_b * s;
     }
   }
 

@@ -79,6 +79,7 @@ Simulation<Dim>::Simulation(const CaseConfig& c)
   if (c.dimension != Dim) throw std::logic_error("Simulation dimension does not match the case");
   build_particles<Dim>(cfg_, *P_);
   if (std::holds_alternative<Beeman>(integrator_)) P_->enable_history();
+  if (c.physics.kernel_correction) kgc_.emplace();
   initial_fluid_ = fluid_count();
   rate_params_.gravity = c.physics.gravity;
   rate_params_.xsph_eps = c.physics.xsph_epsilon;
@@ -130,8 +131,9 @@ RateLimits Simulation<Dim>::evaluate_rates(bool keep_step_state) {
   return std::visit(
       [&](const auto& kernel, auto& visc, const auto& diffusion) {
         if (rate_params_.walls == WallTreatment::Mdbc) mdbc_update<Dim>(*P_, cells_, kernel, cfg_.physics.rho0);
+        if (kgc_) kgc_->prepare(*P_, cells_, kernel);
         visc.prepare(*P_, cells_, kernel);
-        return compute_rates<Dim>(*P_, cells_, kernel, visc, diffusion, eos_, rate_params_);
+        return compute_rates<Dim>(*P_, cells_, kernel, visc, diffusion, eos_, rate_params_, kgc_ ? &*kgc_ : nullptr);
       },
       kernel_, viscosity_, diffusion_);
 }
@@ -143,7 +145,8 @@ std::vector<Vec<Dim>> Simulation<Dim>::boundary_forces() {
   refresh_pressure();
   return std::visit(
       [&](const auto& kernel, auto& visc) {
-        return damsph::boundary_forces<Dim>(*P_, cells_, kernel, visc, eos_);
+        if (kgc_) kgc_->prepare(*P_, cells_, kernel);
+        return damsph::boundary_forces<Dim>(*P_, cells_, kernel, visc, eos_, kgc_ ? &*kgc_ : nullptr);
       },
       kernel_, viscosity_);
 }

@@ -99,6 +99,7 @@ class Simulation {
   void apply_density_filter();
 
   std::vector<std::uint32_t> perm_, cell_scratch_;
+  std::optional<KernelCorrection<Dim>> kgc_;  // when physics.kernel_correction
   RateParams rate_params_;
   Real time_ = 0;
   Real thermal_energy_ = 0;
