@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <iostream>
 
 #ifdef _OPENMP
@@ -12,6 +13,31 @@
 
 #include "damsph/case/case_config.hpp"
 #include "damsph/solver/run.hpp"
+#include "damsph/solver/study.hpp"
+
+namespace {
+// Runs the kernel study, then its plotting script for the PNGs and the table.
+int study_kernels(const std::string& case_file, const std::string& out, const std::vector<std::string>& sets,
+                  bool force) {
+  damsph::StudyOptions so;
+  so.out = out;
+  so.force = force;
+  so.sets = sets;
+  const auto rows = damsph::kernel_study(case_file, so);
+  bool all_ok = true;
+  for (const auto& r : rows) {
+    std::cerr << fmt::format("  {:<13} {:>6} steps {:8.2f} s  {}\n", r.value, r.summary.steps, r.summary.wall_seconds,
+                             r.summary.status);
+    all_ok = all_ok && r.summary.status == "completed";
+  }
+  const std::string cmd = fmt::format("/usr/bin/python3 '{}/plot_kernel_study.py' '{}'", DAMSPH_TOOLS_DIR, out);
+  if (std::system(cmd.c_str()) != 0) {
+    std::cerr << "damsph: the runs are in " << out << " but the plots failed (" << cmd << ")\n";
+    return 1;
+  }
+  return all_ok ? 0 : 3;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"damsph: weakly-compressible SPH for dam-break floods and the forces on structures"};
@@ -35,6 +61,15 @@ int main(int argc, char** argv) {
   run->add_flag("--force", force, "replace an existing output folder");
   run->add_flag("--quiet", quiet, "no log lines or progress on the terminal");
 
+  auto* study = app.add_subcommand("study", "reproduce a comparison of the reference study");
+  study->require_subcommand(1);
+  auto* kernels = study->add_subcommand("kernels", "the dry-bed dam break with each kernel: profiles and run times");
+  kernels->add_option("CASE", case_file, "case file (TOML), e.g. cases/2d/dam_break_1a.toml")->required();
+  kernels->add_option("--out", out_dir, "output folder")->required();
+  kernels->add_option("--set", sets, "override a key in every run (repeatable)");
+  kernels->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
+  kernels->add_flag("--force", force, "replace an existing output folder");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -51,6 +86,7 @@ int main(int argc, char** argv) {
 #ifdef _OPENMP
     if (threads > 0) omp_set_num_threads(threads);
 #endif
+    if (*kernels) return study_kernels(case_file, out_dir, sets, force);
     damsph::RunOptions opt;
     opt.out = out_dir;
     opt.force = force;

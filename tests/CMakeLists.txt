@@ -36,4 +36,8 @@ if(DAMSPH_PYTHON)
            COMMAND ${DAMSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plot_run.py
                    $<TARGET_FILE:damsph> ${PROJECT_SOURCE_DIR})
   set_tests_properties(plot_run PROPERTIES LABELS regression)
+  add_test(NAME study_kernels
+           COMMAND ${DAMSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_study_kernels.py
+                   $<TARGET_FILE:damsph> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(study_kernels PROPERTIES LABELS regression)
 endif()

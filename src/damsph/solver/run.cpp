@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -105,6 +106,31 @@ Energies<Dim> energies(const Simulation<Dim>& sim) {
   return e;
 }
 
+// Water depth along x from the fluid volume in bins 4 dx wide:
+// depth = particles x dx^Dim / (bin width x flume width). Volume-based, so a
+// stray droplet barely moves it; `top` is the highest particle centre.
+template <int Dim>
+std::string depth_profile_csv(const Simulation<Dim>& sim) {
+  const auto& c = sim.config();
+  const auto& P = sim.particles();
+  const Real dx = c.particles.dx, bw = 4 * dx;
+  const Real lo = c.tank.interior.lo[0], hi = c.tank.interior.hi[0];
+  const Real width = Dim == 3 ? c.tank.interior.hi[1] - c.tank.interior.lo[1] : 1.0;
+  const auto bins = static_cast<std::size_t>(std::ceil((hi - lo) / bw));
+  std::vector<double> count(bins, 0), top(bins, -1e300);
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!P.is_fluid(i) || P.x[0][i] < lo || P.x[0][i] >= hi) continue;
+    const auto b = std::min(bins - 1, static_cast<std::size_t>((P.x[0][i] - lo) / bw));
+    count[b] += 1;
+    top[b] = std::max(top[b], P.x[Dim - 1][i] - c.tank.interior.lo[Dim - 1]);
+  }
+  std::string s = fmt::format("# t = {:.9g} s\nx,depth,top\n", sim.time());
+  for (std::size_t b = 0; b < bins; ++b)
+    s += fmt::format("{:.6g},{:.6g},{:.6g}\n", lo + (static_cast<double>(b) + 0.5) * bw,
+                     count[b] * std::pow(dx, Dim) / (bw * width), count[b] > 0 ? top[b] : 0.0);
+  return s;
+}
+
 template <int Dim>
 RunSummary run_dim(const CaseConfig& c, const RunOptions& opt) {
   // Output folder: refuse to touch existing results unless asked to.
@@ -168,6 +194,15 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt) {
   };
   if (c.output.frames) write_frame();
   write_row();
+  std::size_t next_profile = 0;
+  auto write_profiles = [&] {
+    while (next_profile < opt.profile_times.size() && sim.time() >= opt.profile_times[next_profile] - 1e-12) {
+      fs::create_directories(opt.out / "profiles");
+      write_file_atomic(opt.out / "profiles" / fmt::format("profile_{:02d}.csv", next_profile), depth_profile_csv(sim));
+      ++next_profile;
+    }
+  };
+  write_profiles();
 
   const bool tty = opt.progress && isatty(fileno(stderr));
   auto last_progress = std::chrono::steady_clock::now();
@@ -178,6 +213,7 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt) {
   while (sim.time() < c.time.end - eps && (c.time.max_steps == 0 || sim.steps() < c.time.max_steps)) {
     last = sim.step();
     if ((bad = sim.check_health())) break;
+    write_profiles();
     if (sim.time() >= next_row - eps) {
       write_row();
       while (next_row <= sim.time() + eps) next_row += c.output.series_interval > 0 ? c.output.series_interval : 1e300;

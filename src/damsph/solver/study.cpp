@@ -1,0 +1,43 @@
+#include "damsph/solver/study.hpp"
+
+#include <fmt/format.h>
+
+#include "damsph/io/files.hpp"
+
+namespace damsph {
+
+std::vector<StudyRow> kernel_study(const std::string& case_file, const StudyOptions& opt) {
+  namespace fs = std::filesystem;
+  const std::vector<std::string> kernels{"wendland", "cubic_spline", "quadratic", "gaussian"};
+  // Validate every variant before touching the output folder.
+  std::vector<CaseConfig> cases;
+  for (const auto& k : kernels) {
+    auto sets = opt.sets;
+    sets.push_back("physics.kernel=" + k);
+    sets.push_back("time.end=0.8");
+    cases.push_back(read_case(case_file, sets));
+  }
+  if (fs::exists(opt.out)) {
+    if (!opt.force)
+      throw OutputError(fmt::format("output folder '{}' exists; use --force to replace it", opt.out.string()));
+    fs::remove_all(opt.out);
+  }
+  fs::create_directories(opt.out);
+  std::vector<StudyRow> rows;
+  std::string csv = "kernel,fluid_particles,boundary_particles,steps,wall_seconds,status\n";
+  for (std::size_t i = 0; i < kernels.size(); ++i) {
+    RunOptions ro;
+    ro.out = opt.out / kernels[i];
+    ro.progress = false;
+    ro.console_log = opt.console_log;
+    ro.profile_times = {0.44, 0.8};
+    const RunSummary s = run_case(cases[i], ro);
+    rows.push_back({kernels[i], s});
+    csv += fmt::format("{},{},{},{},{:.4f},{}\n", kernels[i], s.fluid_particles, s.boundary_particles, s.steps,
+                       s.wall_seconds, s.status);
+    write_file_atomic(opt.out / "kernel_study.csv", csv);  // kept current: a stop leaves the rows so far
+  }
+  return rows;
+}
+
+}  // namespace damsph
