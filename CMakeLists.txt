@@ -22,6 +22,7 @@ add_library(damsph_core
   src/damsph/core/particles.cpp
   src/damsph/case/case_reader.cpp
   src/damsph/geometry/setup.cpp
+  src/damsph/geometry/shapes.cpp
   src/damsph/io/files.cpp
   src/damsph/io/vtu.cpp
   src/damsph/solver/simulation.cpp

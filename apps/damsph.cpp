@@ -61,6 +61,12 @@ int main(int argc, char** argv) {
   run->add_flag("--force", force, "replace an existing output folder");
   run->add_flag("--quiet", quiet, "no log lines or progress on the terminal");
 
+  auto* geometry = app.add_subcommand("geometry", "write the initial particles (VTU) and a preview PNG, without running");
+  geometry->add_option("CASE", case_file, "case file (TOML)")->required();
+  geometry->add_option("--out", out_dir, "output folder")->required();
+  geometry->add_option("--set", sets, "override a key (repeatable)");
+  geometry->add_flag("--force", force, "replace an existing output folder");
+
   auto* study = app.add_subcommand("study", "reproduce a comparison of the reference study");
   study->require_subcommand(1);
   auto* kernels = study->add_subcommand("kernels", "the dry-bed dam break with each kernel: profiles and run times");
@@ -87,6 +93,16 @@ int main(int argc, char** argv) {
     if (threads > 0) omp_set_num_threads(threads);
 #endif
     if (*kernels) return study_kernels(case_file, out_dir, sets, force);
+    if (*geometry) {
+      const auto n = damsph::write_geometry(cfg, out_dir, force);
+      std::cerr << fmt::format("damsph: {} particles written to {}/geometry.vtu\n", n, out_dir);
+      const std::string cmd = fmt::format("/usr/bin/python3 '{}/plot_geometry.py' '{}'", DAMSPH_TOOLS_DIR, out_dir);
+      if (std::system(cmd.c_str()) != 0) {
+        std::cerr << "damsph: the preview failed (" << cmd << ")\n";
+        return 1;
+      }
+      return 0;
+    }
     damsph::RunOptions opt;
     opt.out = out_dir;
     opt.force = force;

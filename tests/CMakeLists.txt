@@ -15,7 +15,7 @@ endfunction()
 damsph_test(unit_tests unit
   unit/test_kernels.cpp unit/test_neighbours.cpp unit/test_case_file.cpp unit/test_geometry.cpp
   unit/test_integrators.cpp unit/test_density_filter.cpp unit/test_mdbc.cpp
-  unit/test_kernel_correction.cpp)
+  unit/test_kernel_correction.cpp unit/test_obstacles.cpp)
 damsph_test(regression_tests regression
   regression/test_still_water.cpp regression/test_determinism.cpp regression/test_cli.cpp
   regression/test_cases.cpp regression/test_numerics.cpp)
@@ -40,4 +40,8 @@ if(DAMSPH_PYTHON)
            COMMAND ${DAMSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_study_kernels.py
                    $<TARGET_FILE:damsph> ${PROJECT_SOURCE_DIR})
   set_tests_properties(study_kernels PROPERTIES LABELS regression)
+  add_test(NAME geometry_command
+           COMMAND ${DAMSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_geometry_command.py
+                   $<TARGET_FILE:damsph> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(geometry_command PROPERTIES LABELS regression)
 endif()

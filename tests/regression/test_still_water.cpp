@@ -132,3 +132,54 @@ end = 1.0
 }
 
 INSTANTIATE_TEST_SUITE_P(BoundaryMethods, StillWater, ::testing::Values("dynamic", "mdbc"));
+
+TEST(StillWater, AroundObstaclesNoParticleIsLostInTwoSeconds) {
+  const auto c = test::case_from_text(R"(
+[case]
+name = "still_obstacles"
+dimension = 2
+[tank]
+min = [0.0, 0.0]
+max = [1.0, 0.4]
+[[fluid]]
+min = [0.0, 0.0]
+max = [1.0, 0.25]
+[[obstacle]]
+name = "box"
+shape = "box"
+min = [0.1, 0.0]
+max = [0.2, 0.1]
+[[obstacle]]
+name = "triangle"
+shape = "polygon"
+vertices = [[0.35, 0.0], [0.55, 0.0], [0.45, 0.08]]
+[[obstacle]]
+name = "plate"
+shape = "box"
+min = [0.65, 0.1]
+max = [0.85, 0.12]
+rotation = 30
+[particles]
+dx = 0.01
+[time]
+end = 2.0
+)");
+  Simulation<2> sim(c);
+  const auto n0 = sim.fluid_count();
+  while (sim.time() < c.time.end - 1e-12) {
+    sim.step();
+    const auto bad = sim.check_health();
+    ASSERT_FALSE(bad.has_value()) << bad->reason;
+  }
+  // No particle inside a solid, none lost.
+  const auto& P = sim.particles();
+  double vmax = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!P.is_fluid(i)) continue;
+    vmax = std::max(vmax, norm(P.vel(i)));
+    for (const auto& o : c.obstacles) EXPECT_GT(obstacle_distance<2>(o, P.pos(i)), 0) << o.name;
+  }
+  std::printf("still water around obstacles, 2 s: max|v| = %.4f m/s\n", vmax);
+  EXPECT_EQ(sim.fluid_count(), n0);
+  EXPECT_LT(vmax, 0.05 * std::sqrt(c.physics.gravity * 0.25));
+}

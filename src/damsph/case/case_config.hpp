@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "damsph/core/types.hpp"
+#include "damsph/geometry/shapes.hpp"
 
 namespace damsph {
 
@@ -143,6 +144,7 @@ struct CaseConfig {
   int dimension = 2;
   TankConfig tank;
   std::vector<FluidBlock> fluid;
+  std::vector<ObstacleConfig> obstacles;  // solid bodies inside the tank
   Real wet_bed_depth = 0;  // m above the tank floor, outside fluid blocks
   ParticlesConfig particles;
   BoundaryConfig boundary;

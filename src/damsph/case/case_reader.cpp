@@ -8,6 +8,7 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <type_traits>
 #include <sstream>
 #include <toml++/toml.h>
 
@@ -313,6 +314,83 @@ void apply_override(toml::table& root, const std::string& spec) {
   tbl->insert_or_assign(last, *parsed.get("v"));
 }
 
+// One [[obstacle]] block: shape parameters, placement, and the checks that
+// need only the obstacle itself and the tank.
+ObstacleConfig read_obstacle(Section& os, int dim, const Box& tank) {
+  ObstacleConfig o;
+  o.name = os.string("name", std::nullopt);
+  o.line = source_line(os.table());
+  const std::string shape = os.string("shape", std::nullopt);
+  const std::vector<std::string> allowed =
+      dim == 2 ? std::vector<std::string>{"box", "polygon"} : std::vector<std::string>{"box", "cylinder", "prism"};
+  if (std::find(allowed.begin(), allowed.end(), shape) == allowed.end())
+    os.fail("shape", fmt::format("unknown shape \"{}\" for a {}D case; expected one of {}", shape, dim,
+                                 dim == 2 ? "\"box\", \"polygon\"" : "\"box\", \"cylinder\", \"prism\""));
+  auto read_vertices = [&](const std::string& key) {
+    const toml::node* n = os.node(key);
+    auto a = n ? n->as_array() : nullptr;
+    if (!a) os.fail(key, "expected an array of [x, z] pairs (2D) or [x, y] pairs (prism)");
+    for (const auto& e : *a) {
+      auto p = e.as_array();
+      if (!p || p->size() != 2) os.fail(key, "every vertex is a pair of numbers");
+      std::array<Real, 2> v{};
+      for (std::size_t k = 0; k < 2; ++k) {
+        const toml::node& x = *p->get(k);
+        if (auto f = x.as_floating_point()) v[k] = f->get();
+        else if (auto iv = x.as_integer()) v[k] = static_cast<Real>(iv->get());
+        else os.fail(key, "every vertex is a pair of numbers");
+      }
+      o.vertices.push_back(v);
+    }
+    if (o.vertices.size() < 3) os.fail(key, "a polygon needs at least 3 vertices");
+    if (polygon_self_intersects(o.vertices)) os.fail(key, "the polygon intersects itself");
+    if (std::abs(polygon_area2(o.vertices)) < 1e-14) os.fail(key, "the polygon has no area");
+  };
+  if (shape == "box") {
+    o.shape = ShapeKind::Box;
+    o.lo = os.vec("min", dim);
+    o.hi = os.vec("max", dim);
+    for (int d = 0; d < dim; ++d)
+      if (o.hi[d] <= o.lo[d]) os.fail("max", "every entry must exceed min");
+  } else if (shape == "polygon") {
+    o.shape = ShapeKind::Polygon;
+    read_vertices("vertices");
+  } else if (shape == "cylinder") {
+    o.shape = ShapeKind::Cylinder;
+    const auto cxy = os.vec("center", 2);
+    o.center = {cxy[0], cxy[1], 0};
+    o.radius = os.real("radius", std::nullopt, 0, 1e6, true);
+    o.lo[2] = tank.lo[2];
+    o.hi[2] = tank.hi[2];
+  } else {
+    o.shape = ShapeKind::Prism;
+    read_vertices("vertices");
+    const auto zr = os.vec("z_range", 2);
+    if (zr[1] <= zr[0]) os.fail("z_range", "the second entry must exceed the first");
+    o.lo[2] = zr[0];
+    o.hi[2] = zr[1];
+  }
+  o.rotation_deg = os.real("rotation", 0.0, -360, 360);
+  if (os.has("pivot")) {
+    o.pivot = os.vec("pivot", dim);
+    o.pivot_given = true;
+  }
+  // Inside the tank (a bounding box of the placed shape; tolerance 1e-9 of the tank).
+  auto check_bounds = [&](auto dim_tag) {
+    constexpr int D = decltype(dim_tag)::value;
+    Vec<D> lo, hi;
+    obstacle_bounds<D>(o, lo, hi);
+    for (int d = 0; d < D; ++d) {
+      const Real tol = 1e-9 * (tank.hi[d] - tank.lo[d]) + 1e-12;
+      if (lo[d] < tank.lo[d] - tol || hi[d] > tank.hi[d] + tol)
+        os.fail_section(fmt::format("obstacle '{}' reaches outside the tank", o.name));
+    }
+  };
+  if (dim == 2) check_bounds(std::integral_constant<int, 2>{});
+  else check_bounds(std::integral_constant<int, 3>{});
+  return o;
+}
+
 }  // namespace
 
 CaseConfig read_case(const std::string& path, const std::vector<std::string>& overrides) {
@@ -338,7 +416,8 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
   CaseConfig c;
   c.file = path;
   Section top(root, "", path, override_map);
-  top.allow_only({"case", "tank", "fluid", "wet_bed", "particles", "boundary", "physics", "time", "output", "health"});
+  top.allow_only({"case", "tank", "fluid", "obstacle", "wet_bed", "particles", "boundary", "physics", "time", "output",
+                  "health"});
 
   auto cs = top.sub("case");
   if (!cs) top.fail("case", "required section [case] is missing");
@@ -403,6 +482,19 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
       }
       fs.finish();
       c.fluid.push_back(b);
+    }
+  }
+
+  if (const toml::node* n = top.node("obstacle")) {
+    auto arr = n->as_array();
+    if (!arr || !arr->is_array_of_tables()) top.fail("obstacle", "expected one or more [[obstacle]] blocks");
+    for (std::size_t i = 0; i < arr->size(); ++i) {
+      Section os(*arr->get(i)->as_table(), fmt::format("obstacle[{}]", i), path, override_map);
+      c.obstacles.push_back(read_obstacle(os, dim, tank));
+      for (std::size_t j = 0; j < i; ++j)
+        if (c.obstacles[j].name == c.obstacles[i].name)
+          os.fail("name", fmt::format("obstacle name '{}' is used twice", c.obstacles[i].name));
+      os.finish();
     }
   }
 
@@ -513,6 +605,39 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
   }
   top.finish();
 
+  // Overlapping obstacles: a point inside two of them, on a grid of dx/2.
+  for (std::size_t i = 0; i < c.obstacles.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) {
+      auto overlap = [&](auto dim_tag) {
+        constexpr int D = decltype(dim_tag)::value;
+        Vec<D> alo, ahi, blo, bhi, lo, hi;
+        obstacle_bounds<D>(c.obstacles[i], alo, ahi);
+        obstacle_bounds<D>(c.obstacles[j], blo, bhi);
+        std::array<long, 3> n{1, 1, 1};
+        const Real step = 0.5 * c.particles.dx;
+        for (int d = 0; d < D; ++d) {
+          lo[d] = std::max(alo[d], blo[d]);
+          hi[d] = std::min(ahi[d], bhi[d]);
+          if (hi[d] <= lo[d]) return false;
+          n[static_cast<std::size_t>(d)] = static_cast<long>((hi[d] - lo[d]) / step) + 1;
+        }
+        for (long k = 0; k < (D == 3 ? n[2] : 1); ++k)
+          for (long jj = 0; jj < n[1]; ++jj)
+            for (long ii = 0; ii < n[0]; ++ii) {
+              Vec<D> p;
+              const long idx[3] = {ii, jj, k};
+              for (int d = 0; d < D; ++d) p[d] = std::min(hi[d], lo[d] + (static_cast<Real>(idx[d]) + 0.5) * step);
+              if (obstacle_distance<D>(c.obstacles[i], p) < 0 && obstacle_distance<D>(c.obstacles[j], p) < 0)
+                return true;
+            }
+        return false;
+      };
+      const bool hit = dim == 2 ? overlap(std::integral_constant<int, 2>{}) : overlap(std::integral_constant<int, 3>{});
+      if (hit)
+        throw CaseError(path, c.obstacles[i].line, fmt::format("obstacle[{}]", i),
+                        fmt::format("obstacle '{}' overlaps obstacle '{}'", c.obstacles[i].name, c.obstacles[j].name));
+    }
+
   // Derived quantities.
   c.h = c.particles.h_over_dx * c.particles.dx;
   c.h_swl = c.wet_bed_depth;
@@ -562,6 +687,31 @@ std::string resolved_case_toml(const CaseConfig& c) {
   s += "]\n\n";
   for (const auto& b : c.fluid)
     s += fmt::format("[[fluid]]\nmin = {}  # m\nmax = {}  # m\n\n", vec_str(b.box.lo, dim), vec_str(b.box.hi, dim));
+  for (const auto& o : c.obstacles) {
+    s += fmt::format("[[obstacle]]\nname = {}\n", quoted(o.name));
+    auto verts = [&] {
+      std::string v = "[";
+      for (std::size_t k = 0; k < o.vertices.size(); ++k)
+        v += fmt::format("{}[{}, {}]", k ? ", " : "", o.vertices[k][0], o.vertices[k][1]);
+      return v + "]";
+    };
+    switch (o.shape) {
+      case ShapeKind::Box:
+        s += fmt::format("shape = \"box\"\nmin = {}  # m\nmax = {}  # m\n", vec_str(o.lo, dim), vec_str(o.hi, dim));
+        break;
+      case ShapeKind::Polygon: s += fmt::format("shape = \"polygon\"\nvertices = {}  # m\n", verts()); break;
+      case ShapeKind::Cylinder:
+        s += fmt::format("shape = \"cylinder\"\ncenter = [{}, {}]  # m\nradius = {}  # m\n", o.center[0], o.center[1],
+                         o.radius);
+        break;
+      case ShapeKind::Prism:
+        s += fmt::format("shape = \"prism\"\nvertices = {}  # m\nz_range = [{}, {}]  # m\n", verts(), o.lo[2], o.hi[2]);
+        break;
+    }
+    s += fmt::format("rotation = {}  # degrees\n", o.rotation_deg);
+    if (o.pivot_given) s += fmt::format("pivot = {}  # m\n", vec_str(o.pivot, dim));
+    s += "\n";
+  }
   s += fmt::format("[wet_bed]\ndepth = {}  # m\n\n", c.wet_bed_depth);
   s += fmt::format("[particles]\ndx = {}  # m\nlattice = \"{}\"\nh_over_dx = {}\n\n", c.particles.dx,
                    name_of(c.particles.lattice), c.particles.h_over_dx);

@@ -89,6 +89,7 @@ Particles<Dim>::Particles() {
   registry.add_real("pressure", "Pa", "pressure from the equation of state", true, R::Transient, {&p});
   registry.add_u8("kind", "", "0 fluid, 1 boundary", true, &kind);
   registry.add_u32("id", "", "particle id, stable over the run", true, &id);
+  registry.add_u8("body", "", "0 fluid, 1 tank, 2 + k obstacle k", true, &body);
   registry.add_real("acceleration", "m/s^2", "dv/dt from the last force evaluation", false, R::Transient,
                     comps(acc));
   registry.add_real("drho_dt", "kg/m^3/s", "continuity rate", false, R::Transient, {&drho});

@@ -84,6 +84,9 @@ struct Particles {
   Array rho;    // density, kg/m^3
   std::vector<std::uint32_t> id;
   std::vector<std::uint8_t> kind;
+  // Which body a particle belongs to: 0 fluid, 1 the tank, 2 + k obstacle k
+  // of the case (so forces can be summed per obstacle).
+  std::vector<std::uint8_t> body;
 
   // State at the start of a step, kept by two-stage integrators.
   VecArray x0, v0;

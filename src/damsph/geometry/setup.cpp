@@ -129,14 +129,50 @@ Real surface_height(const CaseConfig& c, const Vec<Dim>& x) {
 }
 
 template <int Dim>
+std::vector<Vec<Dim>> obstacle_particles(const ObstacleConfig& o, Real dx, int layers, WallLayout layout) {
+  // Lattice nodes inside the solid within a band below its surface. The
+  // staggered layout adds the lattice shifted by dx/2 (as the tank walls
+  // do) in a band layers x dx/2 deep; the Cartesian one uses the fluid's
+  // lattice only, layers x dx deep. Deeper inside the solid stays empty.
+  const bool staggered = layout == WallLayout::Staggered;
+  const Real band = layers * (staggered ? 0.5 : 1.0) * dx;
+  Vec<Dim> lo, hi;
+  obstacle_bounds<Dim>(o, lo, hi);
+  std::array<long, 3> i0{0, 0, 0}, i1{0, 0, 0};
+  for (int d = 0; d < Dim; ++d) {
+    i0[static_cast<std::size_t>(d)] = static_cast<long>(std::floor(lo[d] / dx)) - 1;
+    i1[static_cast<std::size_t>(d)] = static_cast<long>(std::ceil(hi[d] / dx)) + 1;
+  }
+  std::vector<Vec<Dim>> out;
+  for (int type = 0; type < (staggered ? 2 : 1); ++type)
+    for (long k = (Dim == 3 ? i0[2] : 0); k <= (Dim == 3 ? i1[2] : 0); ++k)
+      for (long j = i0[1]; j <= i1[1]; ++j)
+        for (long i = i0[0]; i <= i1[0]; ++i) {
+          const long idx[3] = {i, j, k};
+          Vec<Dim> x;
+          for (int d = 0; d < Dim; ++d) x[d] = (static_cast<Real>(idx[d]) + (type == 0 ? 0.5 : 0.0)) * dx;
+          const Real sd = obstacle_distance<Dim>(o, x);
+          if (sd < 0 && sd >= -band - 1e-9 * dx) out.push_back(x);
+        }
+  return out;
+}
+
+template <int Dim>
 void build_particles(const CaseConfig& c, Particles<Dim>& P) {
   const Real dx = c.particles.dx;
   const int vz = Dim - 1;
+  // Fluid keeps its centre at least dx/2 from every solid surface, as at the tank walls.
+  auto in_solid = [&](const Vec<Dim>& x) {
+    for (const auto& o : c.obstacles)
+      if (obstacle_distance<Dim>(o, x) < 0.5 * dx * (1 - 1e-9)) return true;
+    return false;
+  };
   std::vector<Vec<Dim>> fluid;
   for (std::size_t bi = 0; bi < c.fluid.size(); ++bi)
     fill_lattice<Dim>(c.fluid[bi].box, dx, c.particles.lattice, [&](const Vec<Dim>& x) {
       for (std::size_t o = 0; o < bi; ++o)
         if (inside<Dim>(c.fluid[o].box, x)) return;  // overlapping blocks: keep the first
+      if (in_solid(x)) return;
       fluid.push_back(x);
     });
   if (c.wet_bed_depth > 0) {
@@ -145,10 +181,18 @@ void build_particles(const CaseConfig& c, Particles<Dim>& P) {
     fill_lattice<Dim>(bed, dx, c.particles.lattice, [&](const Vec<Dim>& x) {
       for (const auto& f : c.fluid)
         if (inside<Dim>(f.box, x)) return;
+      if (in_solid(x)) return;
       fluid.push_back(x);
     });
   }
-  const auto walls = tank_walls<Dim>(c.tank, dx, c.boundary.layers, c.boundary.layout);
+  auto walls = tank_walls<Dim>(c.tank, dx, c.boundary.layers, c.boundary.layout);
+  const std::size_t tank_count = walls.size();
+  std::vector<std::uint8_t> wall_body(tank_count, 1);
+  for (std::size_t k = 0; k < c.obstacles.size(); ++k) {
+    const auto pts = obstacle_particles<Dim>(c.obstacles[k], dx, c.boundary.layers, c.boundary.layout);
+    walls.insert(walls.end(), pts.begin(), pts.end());
+    wall_body.insert(wall_body.end(), pts.size(), static_cast<std::uint8_t>(2 + k));
+  }
 
   const std::size_t n = fluid.size() + walls.size();
   if (c.boundary.model == BoundaryKind::Mdbc) P.enable_ghosts();
@@ -163,12 +207,28 @@ void build_particles(const CaseConfig& c, Particles<Dim>& P) {
       P.v[d][i] = 0;
     }
     P.kind[i] = static_cast<std::uint8_t>(is_fluid ? Kind::Fluid : Kind::Boundary);
+    P.body[i] = is_fluid ? 0 : wall_body[i - fluid.size()];
     P.id[i] = static_cast<std::uint32_t>(i);
     const Real surface = surface_height<Dim>(c, x);
     P.rho[i] = std::isfinite(surface) ? eos.hydrostatic_density(surface - x[vz], c.physics.gravity) : c.physics.rho0;
     P.p[i] = eos.pressure(P.rho[i]);
     if (P.has_ghosts()) {
-      const Vec<Dim> g = is_fluid ? Vec<Dim>{} : ghost_offset<Dim>(c.tank, x);
+      Vec<Dim> g{};
+      if (!is_fluid && P.body[i] == 1) g = ghost_offset<Dim>(c.tank, x);
+      if (!is_fluid && P.body[i] > 1) {
+        // Mirror through the obstacle's surface along its distance gradient.
+        const auto& o = c.obstacles[P.body[i] - 2];
+        const Real sd = obstacle_distance<Dim>(o, x), e = 1e-4 * dx;
+        Vec<Dim> n;
+        for (int d = 0; d < Dim; ++d) {
+          Vec<Dim> xp = x, xm = x;
+          xp[d] += e;
+          xm[d] -= e;
+          n[d] = (obstacle_distance<Dim>(o, xp) - obstacle_distance<Dim>(o, xm)) / (2 * e);
+        }
+        const Real nn = norm(n);
+        if (nn > 0) g = n * (-2 * sd / nn);
+      }
       for (int d = 0; d < Dim; ++d) P.ghost[d][i] = g[d];
     }
   }
@@ -194,6 +254,7 @@ Box particle_domain(const CaseConfig& c) {
   template std::vector<Vec<D>> tank_walls<D>(const TankConfig&, Real, int, WallLayout);                         \
   template Real surface_height<D>(const CaseConfig&, const Vec<D>&);                                            \
   template Vec<D> ghost_offset<D>(const TankConfig&, const Vec<D>&);                                           \
+  template std::vector<Vec<D>> obstacle_particles<D>(const ObstacleConfig&, Real, int, WallLayout);             \
   template void build_particles<D>(const CaseConfig&, Particles<D>&);                                           \
   template Box particle_domain<D>(const CaseConfig&);
 DAMSPH_INSTANTIATE(2)

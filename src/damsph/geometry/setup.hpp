@@ -35,6 +35,13 @@ std::vector<Vec<Dim>> tank_walls(const TankConfig& tank, Real dx, int layers, Wa
 template <int Dim>
 Vec<Dim> ghost_offset(const TankConfig& tank, const Vec<Dim>& x);
 
+// Boundary particles of one obstacle: lattice nodes inside the solid in a
+// band below its surface (layers x dx/2 deep for the staggered layout, on
+// the fluid's lattice and the one shifted by dx/2; layers x dx for the
+// Cartesian layout), so large solids are hollow shells.
+template <int Dim>
+std::vector<Vec<Dim>> obstacle_particles(const ObstacleConfig& o, Real dx, int layers, WallLayout layout);
+
 // Height of the still-water surface above the horizontal position of x (the
 // highest fluid block or the wet bed over it), or -inf where there is none.
 template <int Dim>

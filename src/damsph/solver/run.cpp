@@ -78,6 +78,8 @@ std::string summary_json(const CaseConfig& c, const RunSummary& s) {
   return j + "}\n";
 }
 
+void prepare_output_folder(const fs::path& out, bool force);
+
 template <int Dim>
 struct Energies {
   double kinetic = 0, potential = 0, mass = 0, max_speed = 0;
@@ -134,15 +136,8 @@ std::string depth_profile_csv(const Simulation<Dim>& sim) {
 template <int Dim>
 RunSummary run_dim(const CaseConfig& c, const RunOptions& opt) {
   // Output folder: refuse to touch existing results unless asked to.
-  std::error_code ec;
-  if (fs::exists(opt.out)) {
-    if (!opt.force)
-      throw OutputError(fmt::format("output folder '{}' exists; use --force to replace it", opt.out.string()));
-    fs::remove_all(opt.out, ec);
-    if (ec) throw OutputError(fmt::format("cannot remove '{}': {}", opt.out.string(), ec.message()));
-  }
-  fs::create_directories(opt.out / "frames", ec);
-  if (ec) throw OutputError(fmt::format("cannot create '{}': {}", opt.out.string(), ec.message()));
+  prepare_output_folder(opt.out, opt.force);
+  fs::create_directories(opt.out / "frames");
 
   auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>((opt.out / "damsph.log").string(), true);
   std::vector<spdlog::sink_ptr> sinks{file_sink};
@@ -264,7 +259,31 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt) {
   return s;
 }
 
+void prepare_output_folder(const fs::path& out, bool force) {
+  std::error_code ec;
+  if (fs::exists(out)) {
+    if (!force) throw OutputError(fmt::format("output folder '{}' exists; use --force to replace it", out.string()));
+    fs::remove_all(out, ec);
+    if (ec) throw OutputError(fmt::format("cannot remove '{}': {}", out.string(), ec.message()));
+  }
+  fs::create_directories(out, ec);
+  if (ec) throw OutputError(fmt::format("cannot create '{}': {}", out.string(), ec.message()));
+}
+
+template <int Dim>
+std::size_t geometry_dim(const CaseConfig& c, const fs::path& out, bool force) {
+  Simulation<Dim> sim(c);  // builds and validates the particles before anything is written
+  prepare_output_folder(out, force);
+  write_file_atomic(out / "case.toml", resolved_case_toml(c));
+  write_file_atomic(out / "geometry.vtu", vtu_document<Dim>(sim.particles(), 0.0));
+  return sim.particles().size();
+}
+
 }  // namespace
+
+std::size_t write_geometry(const CaseConfig& c, const std::filesystem::path& out, bool force) {
+  return c.dimension == 2 ? geometry_dim<2>(c, out, force) : geometry_dim<3>(c, out, force);
+}
 
 RunSummary run_case(const CaseConfig& c, const RunOptions& opt) {
   return c.dimension == 2 ? run_dim<2>(c, opt) : run_dim<3>(c, opt);

@@ -44,6 +44,11 @@ class OutputError : public std::runtime_error {
 
 RunSummary run_case(const CaseConfig& c, const RunOptions& opt);
 
+// Writes the initial particles without running: OUT/case.toml and
+// OUT/geometry.vtu (fluid, tank and obstacle particles with their body ids).
+// The same no-overwrite rule as run_case. Returns the particle count.
+std::size_t write_geometry(const CaseConfig& c, const std::filesystem::path& out, bool force);
+
 std::string damsph_version();
 
 }  // namespace damsph
