@@ -3,6 +3,8 @@
 // case-file errors for bad shapes.
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "damsph/geometry/setup.hpp"
 #include "test_util.hpp"
 
@@ -205,4 +207,72 @@ name = "c"
 shape = "cylinder"
 )"),
          "unknown shape");
+}
+
+TEST(Obstacles, ArraysExpandIntoNamedCopiesAtTheStudysArrangementAngle) {
+  const auto c = test::case_from_text(R"([case]
+name = "arr"
+dimension = 3
+[tank]
+min = [0.0, 0.0, 0.0]
+max = [1.6, 0.61, 0.75]
+[[fluid]]
+min = [0.0, 0.0, 0.0]
+max = [0.4, 0.61, 0.3]
+[[obstacle]]
+name = "col"
+shape = "box"
+min = [0.9, 0.28, 0.0]
+max = [0.95, 0.33, 0.75]
+array = { count = 3, spacing = 0.1, angle = 45 }
+[[obstacle]]
+name = "ball"
+shape = "sphere"
+center = [1.3, 0.3, 0.2]
+radius = 0.05
+[particles]
+dx = 0.02
+)");
+  ASSERT_EQ(c.obstacles.size(), 4u);
+  EXPECT_EQ(c.obstacles[0].name, "col_1");
+  EXPECT_EQ(c.obstacles[2].name, "col_3");
+  // Centres 0.1 m apart along a line 45 degrees clockwise from the flow (+x).
+  auto centre = [&](const ObstacleConfig& o) {
+    Vec<3> lo, hi;
+    obstacle_bounds<3>(o, lo, hi);
+    return (lo + hi) * 0.5;
+  };
+  const Vec<3> c1 = centre(c.obstacles[0]), c3 = centre(c.obstacles[2]);
+  EXPECT_NEAR(c3[0] - c1[0], 0.2 * std::sqrt(0.5), 1e-12);
+  EXPECT_NEAR(c3[1] - c1[1], -0.2 * std::sqrt(0.5), 1e-12);
+  // A point inside the third copy, and the sphere.
+  EXPECT_LT(obstacle_distance<3>(c.obstacles[2], c3), 0);
+  EXPECT_NEAR(obstacle_distance<3>(c.obstacles[3], Vec<3>{{1.3, 0.3, 0.3}}), 0.05, 1e-12);
+  // The resolved case reads back to the same obstacles.
+  const auto again = test::case_from_text(resolved_case_toml(c));
+  ASSERT_EQ(again.obstacles.size(), 4u);
+  EXPECT_EQ(again.obstacles[2].name, "col_3");
+  for (double z : {0.1, 0.5}) {
+    const Vec<3> p{{c3[0] + 0.01, c3[1] - 0.02, z}};
+    EXPECT_NEAR(obstacle_distance<3>(again.obstacles[2], p), obstacle_distance<3>(c.obstacles[2], p), 1e-12);
+  }
+  Particles<3> P;
+  build_particles<3>(c, P);
+  std::set<int> bodies(P.body.begin(), P.body.end());
+  EXPECT_EQ(bodies, (std::set<int>{0, 1, 2, 3, 4, 5}));
+}
+
+TEST(Obstacles, OverlappingArrayCopiesAreAnError) {
+  try {
+    test::case_from_text(tank2d(R"([[obstacle]]
+name = "sill"
+shape = "box"
+min = [0.1, 0.0]
+max = [0.2, 0.05]
+array = { count = 3, spacing = 0.05 }
+)"));
+    FAIL();
+  } catch (const CaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("overlaps obstacle 'sill_1'"), std::string::npos) << e.what();
+  }
 }

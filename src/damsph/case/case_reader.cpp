@@ -316,16 +316,58 @@ void apply_override(toml::table& root, const std::string& spec) {
 
 // One [[obstacle]] block: shape parameters, placement, and the checks that
 // need only the obstacle itself and the tank.
-ObstacleConfig read_obstacle(Section& os, int dim, const Box& tank) {
+// The copies of an [[obstacle]] block: `array = { count, spacing, angle }`
+// (a line through the base placement, `angle` degrees clockwise from +x in
+// the horizontal plane, as the study's arrangement angle) or `offsets`, a
+// list of translations. Copies are named <name>_1, <name>_2, ...
+std::vector<std::array<Real, 3>> read_copies(Section& os, int dim) {
+  std::vector<std::array<Real, 3>> shifts;
+  if (os.has("array") && os.has("offsets")) os.fail("offsets", "give either array or offsets, not both");
+  if (auto as = os.sub("array")) {
+    const long count = as->integer("count", 0, 1, 10000);
+    if (count == 0) as->fail("count", "required key is missing");
+    const Real spacing = as->real("spacing", std::nullopt, 0, 1e6, true);
+    const Real angle = as->real("angle", 0.0, -360, 360);
+    if (dim == 2 && angle != 0) as->fail("angle", "a 2D array runs along x: angle must be 0");
+    const Real a = angle * pi / 180;
+    for (long k = 0; k < count; ++k) {
+      std::array<Real, 3> s{};
+      s[0] = static_cast<Real>(k) * spacing * std::cos(a);
+      if (dim == 3) s[1] = -static_cast<Real>(k) * spacing * std::sin(a);  // clockwise seen from above
+      shifts.push_back(s);
+    }
+    as->finish();
+  } else if (const toml::node* n = os.node("offsets")) {
+    auto arr = n->as_array();
+    if (!arr || arr->empty()) os.fail("offsets", "expected a non-empty array of translations");
+    for (const auto& e : *arr) {
+      auto p = e.as_array();
+      if (!p || static_cast<int>(p->size()) != dim) os.fail("offsets", fmt::format("every offset has {} numbers", dim));
+      std::array<Real, 3> s{};
+      for (int d = 0; d < dim; ++d) {
+        const toml::node& x = *p->get(static_cast<std::size_t>(d));
+        if (auto f = x.as_floating_point()) s[static_cast<std::size_t>(d)] = f->get();
+        else if (auto iv = x.as_integer()) s[static_cast<std::size_t>(d)] = static_cast<Real>(iv->get());
+        else os.fail("offsets", "every offset is an array of numbers");
+      }
+      shifts.push_back(s);
+    }
+  }
+  return shifts;
+}
+
+ObstacleConfig read_obstacle(Section& os, int dim, const Box& tank, const std::array<Real, 3>& shift) {
   ObstacleConfig o;
+  o.shift = shift;
   o.name = os.string("name", std::nullopt);
   o.line = source_line(os.table());
   const std::string shape = os.string("shape", std::nullopt);
   const std::vector<std::string> allowed =
-      dim == 2 ? std::vector<std::string>{"box", "polygon"} : std::vector<std::string>{"box", "cylinder", "prism"};
+      dim == 2 ? std::vector<std::string>{"box", "polygon"}
+               : std::vector<std::string>{"box", "cylinder", "prism", "sphere"};
   if (std::find(allowed.begin(), allowed.end(), shape) == allowed.end())
     os.fail("shape", fmt::format("unknown shape \"{}\" for a {}D case; expected one of {}", shape, dim,
-                                 dim == 2 ? "\"box\", \"polygon\"" : "\"box\", \"cylinder\", \"prism\""));
+                                 dim == 2 ? "\"box\", \"polygon\"" : "\"box\", \"cylinder\", \"prism\", \"sphere\""));
   auto read_vertices = [&](const std::string& key) {
     const toml::node* n = os.node(key);
     auto a = n ? n->as_array() : nullptr;
@@ -355,6 +397,10 @@ ObstacleConfig read_obstacle(Section& os, int dim, const Box& tank) {
   } else if (shape == "polygon") {
     o.shape = ShapeKind::Polygon;
     read_vertices("vertices");
+  } else if (shape == "sphere") {
+    o.shape = ShapeKind::Sphere;
+    o.center = os.vec("center", 3);
+    o.radius = os.real("radius", std::nullopt, 0, 1e6, true);
   } else if (shape == "cylinder") {
     o.shape = ShapeKind::Cylinder;
     const auto cxy = os.vec("center", 2);
@@ -490,11 +536,25 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
     if (!arr || !arr->is_array_of_tables()) top.fail("obstacle", "expected one or more [[obstacle]] blocks");
     for (std::size_t i = 0; i < arr->size(); ++i) {
       Section os(*arr->get(i)->as_table(), fmt::format("obstacle[{}]", i), path, override_map);
-      c.obstacles.push_back(read_obstacle(os, dim, tank));
-      for (std::size_t j = 0; j < i; ++j)
-        if (c.obstacles[j].name == c.obstacles[i].name)
-          os.fail("name", fmt::format("obstacle name '{}' is used twice", c.obstacles[i].name));
-      os.finish();
+      const auto shifts = read_copies(os, dim);
+      if (shifts.empty()) {
+        c.obstacles.push_back(read_obstacle(os, dim, tank, {}));
+      } else {
+        for (std::size_t k = 0; k < shifts.size(); ++k) {
+          Section copy(*arr->get(i)->as_table(), fmt::format("obstacle[{}]", i), path, override_map);
+          copy.node("array");
+          copy.node("offsets");
+          auto o = read_obstacle(copy, dim, tank, shifts[k]);
+          o.name += fmt::format("_{}", k + 1);
+          c.obstacles.push_back(o);
+          if (k + 1 == shifts.size()) copy.finish();
+        }
+        os.node("name"), os.node("shape");  // read through the copies
+      }
+      for (std::size_t j = 0; j + 1 < c.obstacles.size(); ++j)
+        if (c.obstacles[j].name == c.obstacles.back().name)
+          os.fail("name", fmt::format("obstacle name '{}' is used twice", c.obstacles.back().name));
+      if (shifts.empty()) os.finish();
     }
   }
 
@@ -687,7 +747,22 @@ std::string resolved_case_toml(const CaseConfig& c) {
   s += "]\n\n";
   for (const auto& b : c.fluid)
     s += fmt::format("[[fluid]]\nmin = {}  # m\nmax = {}  # m\n\n", vec_str(b.box.lo, dim), vec_str(b.box.hi, dim));
-  for (const auto& o : c.obstacles) {
+  for (const auto& placed : c.obstacles) {
+    // Array copies are written as obstacles of their own, the shift baked in.
+    ObstacleConfig o = placed;
+    const auto& sh = placed.shift;
+    for (int d = 0; d < 3; ++d) {
+      const auto k = static_cast<std::size_t>(d);
+      o.lo[k] += sh[k];
+      o.hi[k] += sh[k];
+      o.center[k] += sh[k];
+      o.pivot[k] += sh[k];
+    }
+    for (auto& v : o.vertices) {
+      v[0] += sh[0];
+      v[1] += sh[1];
+    }
+    if (o.shape == ShapeKind::Cylinder) o.lo[2] = placed.lo[2], o.hi[2] = placed.hi[2];
     s += fmt::format("[[obstacle]]\nname = {}\n", quoted(o.name));
     auto verts = [&] {
       std::string v = "[";
@@ -706,6 +781,9 @@ std::string resolved_case_toml(const CaseConfig& c) {
         break;
       case ShapeKind::Prism:
         s += fmt::format("shape = \"prism\"\nvertices = {}  # m\nz_range = [{}, {}]  # m\n", verts(), o.lo[2], o.hi[2]);
+        break;
+      case ShapeKind::Sphere:
+        s += fmt::format("shape = \"sphere\"\ncenter = {}  # m\nradius = {}  # m\n", vec_str(o.center, 3), o.radius);
         break;
     }
     s += fmt::format("rotation = {}  # degrees\n", o.rotation_deg);

@@ -58,7 +58,9 @@ Vec<Dim> pivot_of(const ObstacleConfig& o) {
       for (int d = 0; d < Dim; ++d) p[d] = 0.5 * (o.lo[static_cast<std::size_t>(d)] + o.hi[static_cast<std::size_t>(d)]);
       break;
     case ShapeKind::Cylinder:
+    case ShapeKind::Sphere:
       for (int d = 0; d < Dim; ++d) p[d] = o.center[static_cast<std::size_t>(d)];
+      if (o.shape == ShapeKind::Cylinder && Dim == 3) p[Dim - 1] = 0.5 * (o.lo[2] + o.hi[2]);
       break;
     default: {
       Real cx = 0, cy = 0;
@@ -104,13 +106,20 @@ Real box_distance(const std::array<Real, 3>& lo, const std::array<Real, 3>& hi, 
 
 template <int Dim>
 Real obstacle_distance(const ObstacleConfig& o, const Vec<Dim>& xw) {
-  const Vec<Dim> x = to_shape_frame<Dim>(o, xw);
+  Vec<Dim> xs = xw;
+  for (int d = 0; d < Dim; ++d) xs[d] -= o.shift[static_cast<std::size_t>(d)];
+  const Vec<Dim> x = to_shape_frame<Dim>(o, xs);
   switch (o.shape) {
     case ShapeKind::Box: return box_distance<Dim>(o.lo, o.hi, x);
     case ShapeKind::Polygon: return polygon_distance(o.vertices, x[0], x[Dim - 1]);
     case ShapeKind::Cylinder: {
       const Real r = std::hypot(x[0] - o.center[0], x[1] - o.center[1]) - o.radius;
       return r;  // vertical and full height: the tank floor and top bound it
+    }
+    case ShapeKind::Sphere: {
+      Real r2 = 0;
+      for (int d = 0; d < Dim; ++d) r2 += (x[d] - o.center[static_cast<std::size_t>(d)]) * (x[d] - o.center[static_cast<std::size_t>(d)]);
+      return std::sqrt(r2) - o.radius;
     }
     case ShapeKind::Prism: {
       const Real dxy = polygon_distance(o.vertices, x[0], x[1]);
@@ -151,6 +160,12 @@ void obstacle_bounds(const ObstacleConfig& o, Vec<Dim>& lo, Vec<Dim>& hi) {
         for (int j = 0; j < 2; ++j)
           add(o.center[0] + (i ? 1 : -1) * o.radius, o.center[1] + (j ? 1 : -1) * o.radius, zlo, zhi);
       break;
+    case ShapeKind::Sphere:
+      for (int i = 0; i < 2; ++i)
+        for (int j = 0; j < 2; ++j)
+          add(o.center[0] + (i ? 1 : -1) * o.radius, o.center[1] + (j ? 1 : -1) * o.radius, o.center[2] - o.radius,
+              o.center[2] + o.radius);
+      break;
     default:
       for (const auto& v : o.vertices) add(v[0], v[1], zlo, zhi);
   }
@@ -164,6 +179,7 @@ void obstacle_bounds(const ObstacleConfig& o, Vec<Dim>& lo, Vec<Dim>& hi) {
     const Real dx = q[0] - p[0], dy = q[1] - p[1];
     q[0] = p[0] + c * dx - s * dy;
     q[1] = p[1] + s * dx + c * dy;
+    for (int d = 0; d < Dim; ++d) q[d] += o.shift[static_cast<std::size_t>(d)];
     for (int d = 0; d < Dim; ++d) {
       lo[d] = std::min(lo[d], q[d]);
       hi[d] = std::max(hi[d], q[d]);

@@ -4,7 +4,9 @@
 // vertical axis), applied by rotating the query point the other way.
 //   2D: box, polygon (any simple closed polygon, vertices in order).
 //   3D: box, vertical cylinder, prism (a polygon in the x-y plane
-//       extruded over [zmin, zmax]).
+//       extruded over [zmin, zmax]), sphere.
+// Array copies are the same shape translated by `shift` (rotation about
+// their own shifted pivot).
 #pragma once
 
 #include <array>
@@ -16,18 +18,19 @@
 
 namespace damsph {
 
-enum class ShapeKind { Box, Polygon, Cylinder, Prism };
+enum class ShapeKind { Box, Polygon, Cylinder, Prism, Sphere };
 
 struct ObstacleConfig {
   std::string name;
   ShapeKind shape = ShapeKind::Box;
   std::array<Real, 3> lo{}, hi{};               // box; prism: z range in lo[2], hi[2]
   std::vector<std::array<Real, 2>> vertices;    // polygon (x, z) / prism (x, y), m
-  std::array<Real, 3> center{};                 // cylinder axis point (x, y), m
-  Real radius = 0;                              // cylinder, m
+  std::array<Real, 3> center{};                 // cylinder axis point (x, y); sphere centre, m
+  Real radius = 0;                              // cylinder, sphere, m
   Real rotation_deg = 0;                        // about `pivot`
   std::array<Real, 3> pivot{};
   bool pivot_given = false;
+  std::array<Real, 3> shift{};                  // translation of an array copy, m
   int line = 0;                                 // case-file line, for messages
 };
 
