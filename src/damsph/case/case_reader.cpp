@@ -416,6 +416,25 @@ ObstacleConfig read_obstacle(Section& os, int dim, const Box& tank, const std::a
     o.lo[2] = zr[0];
     o.hi[2] = zr[1];
   }
+  if (const toml::node* n = os.node("motion")) {
+    // [[t, dx, dz], ...] (2D) or [[t, dx, dy, dz], ...] (3D), times increasing.
+    auto arr = n->as_array();
+    if (!arr || arr->size() < 2) os.fail("motion", "expected at least two rows [t, displacement...]");
+    for (const auto& e : *arr) {
+      auto row = e.as_array();
+      if (!row || static_cast<int>(row->size()) != dim + 1)
+        os.fail("motion", fmt::format("every row is [t, {} displacement components] (s, m)", dim));
+      std::array<Real, 4> r{};
+      for (std::size_t k = 0; k < row->size(); ++k) {
+        const toml::node& x = *row->get(k);
+        if (auto f = x.as_floating_point()) r[k] = f->get();
+        else if (auto iv = x.as_integer()) r[k] = static_cast<Real>(iv->get());
+        else os.fail("motion", "rows hold numbers only");
+      }
+      if (!o.motion.empty() && r[0] <= o.motion.back()[0]) os.fail("motion", "times must increase from row to row");
+      o.motion.push_back(r);
+    }
+  }
   o.rotation_deg = os.real("rotation", 0.0, -360, 360);
   if (os.has("pivot")) {
     o.pivot = os.vec("pivot", dim);
@@ -788,6 +807,15 @@ std::string resolved_case_toml(const CaseConfig& c) {
     }
     s += fmt::format("rotation = {}  # degrees\n", o.rotation_deg);
     if (o.pivot_given) s += fmt::format("pivot = {}  # m\n", vec_str(o.pivot, dim));
+    if (!o.motion.empty()) {
+      s += "motion = [";
+      for (std::size_t r = 0; r < o.motion.size(); ++r) {
+        s += r ? ", [" : "[";
+        for (int k = 0; k <= dim; ++k) s += fmt::format("{}{}", k ? ", " : "", o.motion[r][static_cast<std::size_t>(k)]);
+        s += "]";
+      }
+      s += "]  # s, m\n";
+    }
     s += "\n";
   }
   s += fmt::format("[wet_bed]\ndepth = {}  # m\n\n", c.wet_bed_depth);

@@ -128,6 +128,17 @@ void Particles<Dim>::enable_ghosts() {
 }
 
 template <int Dim>
+void Particles<Dim>::enable_motion() {
+  if (motion_) return;
+  motion_ = true;
+  std::vector<std::vector<Real>*> c;
+  for (auto& a : x_ref) c.push_back(&a);
+  registry.add_real("reference_position", "m", "position of a moving wall particle at zero displacement", false,
+                    FieldRole::State, c);
+  registry.resize(size());
+}
+
+template <int Dim>
 std::size_t Particles<Dim>::bytes() const {
   std::size_t b = 0;
   for (const auto& f : registry.fields())

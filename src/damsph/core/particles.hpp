@@ -104,6 +104,12 @@ struct Particles {
   // enable_ghosts() registered it.
   VecArray ghost;
   void enable_ghosts();
+
+  // Reference positions of particles of moving obstacles (their place at
+  // zero displacement); empty unless enable_motion() registered them.
+  VecArray x_ref;
+  void enable_motion();
+  bool has_motion() const { return motion_; }
   bool has_ghosts() const { return ghosts_; }
 
   // Rates from the physics.
@@ -144,6 +150,7 @@ struct Particles {
  private:
   bool history_ = false;
   bool ghosts_ = false;
+  bool motion_ = false;
 };
 
 extern template struct Particles<2>;

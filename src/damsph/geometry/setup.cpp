@@ -196,6 +196,9 @@ void build_particles(const CaseConfig& c, Particles<Dim>& P) {
 
   const std::size_t n = fluid.size() + walls.size();
   if (c.boundary.model == BoundaryKind::Mdbc) P.enable_ghosts();
+  bool moving = false;
+  for (const auto& o : c.obstacles) moving = moving || !o.motion.empty();
+  if (moving) P.enable_motion();
   P.resize(n);
   P.mass = c.physics.rho0 * std::pow(dx, Dim);
   const TaitEos eos(c.physics.rho0, c.physics.c0, c.physics.gamma);
@@ -212,6 +215,11 @@ void build_particles(const CaseConfig& c, Particles<Dim>& P) {
     const Real surface = surface_height<Dim>(c, x);
     P.rho[i] = std::isfinite(surface) ? eos.hydrostatic_density(surface - x[vz], c.physics.gravity) : c.physics.rho0;
     P.p[i] = eos.pressure(P.rho[i]);
+    if (P.has_motion()) {
+      // Particles are built at zero displacement: the reference is where
+      // they are now; the motion table's first row places them.
+      for (int d = 0; d < Dim; ++d) P.x_ref[d][i] = x[d];
+    }
     if (P.has_ghosts()) {
       Vec<Dim> g{};
       if (!is_fluid && P.body[i] == 1) g = ghost_offset<Dim>(c.tank, x);

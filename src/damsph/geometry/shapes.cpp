@@ -187,6 +187,34 @@ void obstacle_bounds(const ObstacleConfig& o, Vec<Dim>& lo, Vec<Dim>& hi) {
   }
 }
 
+template <int Dim>
+void obstacle_motion(const ObstacleConfig& o, Real t, Vec<Dim>& disp, Vec<Dim>& vel) {
+  disp = Vec<Dim>{};
+  vel = Vec<Dim>{};
+  const auto& m = o.motion;
+  if (m.empty()) return;
+  auto at = [&](std::size_t r) {
+    Vec<Dim> d;
+    for (int k = 0; k < Dim; ++k) d[k] = m[r][static_cast<std::size_t>(k + 1)];
+    return d;
+  };
+  if (t <= m.front()[0]) {
+    disp = at(0);
+    return;
+  }
+  for (std::size_t r = 1; r < m.size(); ++r)
+    if (t <= m[r][0]) {
+      const Real span = m[r][0] - m[r - 1][0];
+      const Real w = (t - m[r - 1][0]) / span;
+      disp = at(r - 1) * (1 - w) + at(r) * w;
+      vel = (at(r) - at(r - 1)) * (1 / span);
+      return;
+    }
+  disp = at(m.size() - 1);
+}
+
+template void obstacle_motion<2>(const ObstacleConfig&, Real, Vec<2>&, Vec<2>&);
+template void obstacle_motion<3>(const ObstacleConfig&, Real, Vec<3>&, Vec<3>&);
 template Real obstacle_distance<2>(const ObstacleConfig&, const Vec<2>&);
 template Real obstacle_distance<3>(const ObstacleConfig&, const Vec<3>&);
 template void obstacle_bounds<2>(const ObstacleConfig&, Vec<2>&, Vec<2>&);

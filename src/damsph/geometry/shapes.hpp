@@ -31,6 +31,9 @@ struct ObstacleConfig {
   std::array<Real, 3> pivot{};
   bool pivot_given = false;
   std::array<Real, 3> shift{};                  // translation of an array copy, m
+  // Prescribed motion: rows (t, displacement...) in time order, linearly
+  // interpolated and held after the last row; empty = fixed. s, m.
+  std::vector<std::array<Real, 4>> motion;
   int line = 0;                                 // case-file line, for messages
 };
 
@@ -43,6 +46,10 @@ bool polygon_self_intersects(const std::vector<std::array<Real, 2>>& v);
 
 template <int Dim>
 Real obstacle_distance(const ObstacleConfig& o, const Vec<Dim>& x);
+
+// Displacement and velocity of a moving obstacle at time t (zero if fixed).
+template <int Dim>
+void obstacle_motion(const ObstacleConfig& o, Real t, Vec<Dim>& displacement, Vec<Dim>& velocity);
 
 // Axis-aligned bounding box of the placed shape (for checks), m.
 template <int Dim>

@@ -80,6 +80,8 @@ Simulation<Dim>::Simulation(const CaseConfig& c)
   build_particles<Dim>(cfg_, *P_);
   if (std::holds_alternative<Beeman>(integrator_)) P_->enable_history();
   if (c.physics.kernel_correction) kgc_.emplace();
+  moving_bodies_ = P_->has_motion();
+  if (moving_bodies_) move_bodies(0);
   initial_fluid_ = fluid_count();
   rate_params_.gravity = c.physics.gravity;
   rate_params_.xsph_eps = c.physics.xsph_epsilon;
@@ -173,6 +175,8 @@ StepInfo Simulation<Dim>::step() {
         using I = std::decay_t<decltype(integ)>;
         if (I::fresh_rates || !rates_valid_) last_limits_ = evaluate_rates(I::keeps_history);
         info.dt = choose_dt(last_limits_, info.limit);
+        // Moving walls take their mid-step place and velocity for the whole step.
+        if (moving_bodies_) move_bodies(time_ + 0.5 * info.dt);
         integ.step(*P_, info.dt, [&] { last_limits_ = evaluate_rates(true); });
       },
       integrator_);
@@ -182,6 +186,22 @@ StepInfo Simulation<Dim>::step() {
   if (cfg_.physics.density_filter.model != FilterModel::None && steps_ % cfg_.physics.density_filter.every == 0)
     apply_density_filter();
   return info;
+}
+
+template <int Dim>
+void Simulation<Dim>::move_bodies(Real t) {
+  auto& P = *P_;
+  std::vector<Vec<Dim>> disp(cfg_.obstacles.size()), vel(cfg_.obstacles.size());
+  for (std::size_t k = 0; k < cfg_.obstacles.size(); ++k) obstacle_motion<Dim>(cfg_.obstacles[k], t, disp[k], vel[k]);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (P.body[i] < 2 || cfg_.obstacles[P.body[i] - 2u].motion.empty()) continue;
+    const std::size_t k = P.body[i] - 2u;
+    for (int d = 0; d < Dim; ++d) {
+      P.x[d][i] = P.x_ref[d][i] + disp[k][d];
+      P.v[d][i] = vel[k][d];
+    }
+  }
 }
 
 template <int Dim>

@@ -97,6 +97,9 @@ class Simulation {
   void sort_by_cell(bool keep_step_state);
 
   void apply_density_filter();
+  // Places moving obstacles at time t (positions and velocities).
+  void move_bodies(Real t);
+  bool moving_bodies_ = false;
 
   std::vector<std::uint32_t> perm_, cell_scratch_;
   std::optional<KernelCorrection<Dim>> kgc_;  // when physics.kernel_correction
