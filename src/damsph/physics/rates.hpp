@@ -56,10 +56,12 @@ inline constexpr std::size_t rate_block = 256;
 // -1/2 dv_a^(b) . v_ab; pairs with a (static) wall particle count in full,
 // as the wall keeps no energy. Then kinetic + potential + thermal energy is
 // conserved by the pair terms (XSPH and time stepping aside).
-template <int Dim, class Kernel, class Viscosity, class Diffusion, class Neighbors>
-RateLimits compute_rates(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel, const Viscosity& visc,
-                         const Diffusion& diffusion, const TaitEos& eos, const RateParams& prm,
-                         const KernelCorrection<Dim>* kgc = nullptr) {
+namespace detail {
+// UseKgc is a compile-time switch so the plain loop carries no per-pair test.
+template <bool UseKgc, int Dim, class Kernel, class Viscosity, class Diffusion, class Neighbors>
+RateLimits compute_rates_impl(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel, const Viscosity& visc,
+                              const Diffusion& diffusion, const TaitEos& eos, const RateParams& prm,
+                              const KernelCorrection<Dim>* kgc) {
   const std::size_t n = P.size();
   const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
 
@@ -119,7 +121,7 @@ RateLimits compute_rates(Particles<Dim>& P, const Neighbors& nb, const Kernel& k
           c.vdotr += c.vab[d] * dx[d];
           c.grad[d] = grad_f * dx[d];
         }
-        if (kgc) c.grad = kgc->apply(i, c.grad);
+        if constexpr (UseKgc) c.grad = kgc->apply(i, c.grad);
         drho += m * dot(c.vab, c.grad);
         if (!fluid_a) return;
 
@@ -167,6 +169,15 @@ RateLimits compute_rates(Particles<Dim>& P, const Neighbors& nb, const Kernel& k
   Real heat = 0;
   for (const Real b : block_heat) heat += b;
   return {dtf, dtcv, heat};
+}
+}  // namespace detail
+
+template <int Dim, class Kernel, class Viscosity, class Diffusion, class Neighbors>
+RateLimits compute_rates(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel, const Viscosity& visc,
+                         const Diffusion& diffusion, const TaitEos& eos, const RateParams& prm,
+                         const KernelCorrection<Dim>* kgc = nullptr) {
+  if (kgc) return detail::compute_rates_impl<true>(P, nb, kernel, visc, diffusion, eos, prm, kgc);
+  return detail::compute_rates_impl<false>(P, nb, kernel, visc, diffusion, eos, prm, kgc);
 }
 
 }  // namespace damsph
