@@ -27,21 +27,15 @@ target_compile_definitions(validation_full_tests PRIVATE DAMSPH_FULL_VALIDATION=
 
 # Reading frames back as ParaView would (VTK's own reader), in Debian's Python.
 find_program(DAMSPH_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+# Each script gets the damsph executable and the source folder.
+function(damsph_python_test name script)
+  add_test(NAME ${name} COMMAND ${DAMSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/${script}
+                                $<TARGET_FILE:damsph> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES LABELS regression)
+endfunction()
 if(DAMSPH_PYTHON)
-  add_test(NAME vtu_readback
-           COMMAND ${DAMSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_vtu_readback.py
-                   $<TARGET_FILE:damsph> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(vtu_readback PROPERTIES LABELS regression)
-  add_test(NAME plot_run
-           COMMAND ${DAMSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_plot_run.py
-                   $<TARGET_FILE:damsph> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(plot_run PROPERTIES LABELS regression)
-  add_test(NAME study_kernels
-           COMMAND ${DAMSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_study_kernels.py
-                   $<TARGET_FILE:damsph> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(study_kernels PROPERTIES LABELS regression)
-  add_test(NAME geometry_command
-           COMMAND ${DAMSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_geometry_command.py
-                   $<TARGET_FILE:damsph> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(geometry_command PROPERTIES LABELS regression)
+  damsph_python_test(vtu_readback test_vtu_readback.py)
+  damsph_python_test(plot_run test_plot_run.py)
+  damsph_python_test(study_kernels test_study_kernels.py)
+  damsph_python_test(geometry_command test_geometry_command.py)
 endif()
