@@ -46,6 +46,7 @@ if(DAMSPH_PYTHON)
   set_tests_properties(validate_3d_quick PROPERTIES LABELS validation_quick)
   damsph_python_test(sweep_stats test_sweep_stats.py)
   damsph_python_test(sweep_report test_sweep_report.py)
+  damsph_python_test(sweep_compare test_sweep_compare.py)
   # The column-array study end to end on its --quick subset: 5 runs, about 9.5 CPU minutes
   # (so about 5 minutes on two free cores; longer on a loaded machine, hence the timeout).
   add_test(NAME sweep_quick COMMAND ${DAMSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sweep_quick.py
