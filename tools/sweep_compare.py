@@ -10,7 +10,9 @@ Each sweep folder must hold the summary.json that tools/sweep_report.py
 writes. The sweeps are labelled by the particle spacing of their runs
 (runs/*/case.toml). Writes DIR/compare.html (per obstacle: the F* of every
 sweep, the change from the first to the last, the distance to the study's
-values; the single-obstacle peak forces; the verdict of each sweep),
+values; the single-obstacle peak forces; the verdict of each sweep; the
+same for the running-mean F* of [sweep.report] smooth when every sweep has
+them),
 DIR/compare.json (the same numbers) and DIR/compare_fstar.png (the last
 sweep's F* against the first's, one panel per obstacle).
 
@@ -84,20 +86,55 @@ def load_sweep(folder):
     if len(refs) == 1:
         p = refs[0]["peak_force_N"]
         ref_peak = p[sorted(p, key=st.natural_key)[0]]
+    sm = summary.get("smoothed")
     return {"folder": folder, "summary": summary, "rows": summary["rows"], "columns": summary["columns"],
             "row_values": axes.get(summary["rows"]), "column_values": axes.get(summary["columns"], [None]),
             "axes": sweep["axes"], "dx": dx, "label": f"dx = {dx:g} m" if dx else os.path.basename(folder.rstrip("/")),
-            "tables": {ob: v["fstar"] for ob, v in summary["groups"][0]["obstacles"].items()},
+            "tables": {"peak": {ob: v["fstar"] for ob, v in summary["groups"][0]["obstacles"].items()}},
             "study": {ob: v.get("study_fstar") for ob, v in summary["groups"][0]["obstacles"].items()},
-            "verdict": summary.get("verdict"), "complete": bool(summary.get("complete")), "reference_peak_N": ref_peak}
+            "verdict": {"peak": summary.get("verdict")}, "window_s": sm["window_s"] if sm else None,
+            "complete": bool(summary.get("complete")), "reference_peak_N": ref_peak} | (
+        {} if not sm else {"tables": {"peak": {ob: v["fstar"] for ob, v in summary["groups"][0]["obstacles"].items()},
+                                      "smoothed": {ob: v["fstar"] for ob, v in sm["groups"][0]["obstacles"].items()}},
+                           "verdict": {"peak": summary.get("verdict"), "smoothed": sm.get("verdict")}})
 
 
 def cells(table):
     return [v for row in table for v in row]
 
 
+def compare_measure(sweeps, measure):
+    """Cell-by-cell comparison of one F* measure ("peak" or "smoothed")."""
+    study = sweeps[0]["study"]
+    obstacles = sorted(set.intersection(*(set(s["tables"][measure]) for s in sweeps)), key=st.natural_key)
+    if not obstacles:
+        raise CompareError("the sweeps have no obstacle in common")
+    res, all_changes = {"obstacles": {}}, []
+    for ob in obstacles:
+        tabs = [s["tables"][measure][ob] for s in sweeps]
+        change = [[(y - x) if finite(x) and finite(y) else None for x, y in zip(ra, rb)]
+                  for ra, rb in zip(tabs[0], tabs[-1])]
+        dist = []
+        for t in tabs:  # mean |F* - study| over the cells: does refining move towards the study?
+            d = [abs(x - y) for x, y in zip(cells(t), cells(study[ob]))
+                 if finite(x) and finite(y)] if study.get(ob) else []
+            dist.append(sum(d) / len(d) if d else None)
+        ch = [abs(c) for c in cells(change) if finite(c)]
+        all_changes += ch
+        res["obstacles"][ob] = {"fstar": tabs, "change_first_to_last": change,
+                                "mean_abs_change": sum(ch) / len(ch) if ch else None,
+                                "max_abs_change": max(ch) if ch else None, "study_fstar": study.get(ob),
+                                "mean_abs_difference_to_study": dist}
+    res["mean_abs_change"] = sum(all_changes) / len(all_changes) if all_changes else None
+    res["max_abs_change"] = max(all_changes) if all_changes else None
+    res["verdicts"] = [s["verdict"].get(measure) for s in sweeps]
+    return res
+
+
 def compare(sweeps):
-    """The numbers of the comparison (a plain dict, written as compare.json)."""
+    """The numbers of the comparison (a plain dict, written as compare.json):
+    the raw-peak F* (top level) and, when every sweep has them, the F* of the
+    running-mean peaks ("smoothed")."""
     first = sweeps[0]
     for s in sweeps[1:]:
         if (s["rows"], s["columns"], s["row_values"], s["column_values"]) != (
@@ -105,31 +142,14 @@ def compare(sweeps):
             raise CompareError(f"{s['folder']}: another table than {first['folder']} (rows {s['rows']} = "
                                f"{s['row_values']}, columns {s['columns']} = {s['column_values']} against "
                                f"{first['row_values']}, {first['column_values']})")
-    obstacles = sorted(set.intersection(*(set(s["tables"]) for s in sweeps)), key=st.natural_key)
-    if not obstacles:
-        raise CompareError("the sweeps have no obstacle in common")
     out = {"sweeps": [{"folder": s["folder"], "label": s["label"], "dx": s["dx"], "complete": s["complete"],
-                       "reference_peak_N": s["reference_peak_N"], "verdict": s["verdict"]} for s in sweeps],
+                       "reference_peak_N": s["reference_peak_N"], "verdict": s["verdict"]["peak"]} for s in sweeps],
            "rows": first["rows"], "columns": first["columns"], "row_values": first["row_values"],
-           "column_values": first["column_values"], "obstacles": {}}
-    all_changes = []
-    for ob in obstacles:
-        a, b = sweeps[0]["tables"][ob], sweeps[-1]["tables"][ob]
-        change = [[(y - x) if finite(x) and finite(y) else None for x, y in zip(ra, rb)] for ra, rb in zip(a, b)]
-        study = first["study"].get(ob)
-        dist = []
-        for s in sweeps:  # mean |F* - study| over the cells: does refining move towards the study?
-            d = [abs(x - y) for x, y in zip(cells(s["tables"][ob]), cells(study))
-                 if finite(x) and finite(y)] if study else []
-            dist.append(sum(d) / len(d) if d else None)
-        ch = [abs(c) for c in cells(change) if finite(c)]
-        all_changes += ch
-        out["obstacles"][ob] = {"fstar": [s["tables"][ob] for s in sweeps], "change_first_to_last": change,
-                                "mean_abs_change": sum(ch) / len(ch) if ch else None,
-                                "max_abs_change": max(ch) if ch else None, "study_fstar": study,
-                                "mean_abs_difference_to_study": dist}
-    out["mean_abs_change"] = sum(all_changes) / len(all_changes) if all_changes else None
-    out["max_abs_change"] = max(all_changes) if all_changes else None
+           "column_values": first["column_values"]}
+    out.update(compare_measure(sweeps, "peak"))
+    windows = {s["window_s"] for s in sweeps}
+    if len(windows) == 1 and None not in windows:
+        out["smoothed"] = dict(compare_measure(sweeps, "smoothed"), window_s=windows.pop())
     return out
 
 
@@ -143,6 +163,38 @@ def value_text(axes, key, v):
 def label_of(axes, key):
     a = next((x for x in axes if x["key"] == key), None)
     return a["label"] if a else ""
+
+
+def measure_html(m, title, axes, rk, ck, row_values, column_values, labels):
+    """One measure's section: the overall change, the verdicts, a table per obstacle."""
+    h = [f"<h2>{html.escape(title)}</h2>",
+         f"<p>Over all obstacles and cells: mean |ΔF*| {fmt(m['mean_abs_change'])}, "
+         f"largest {fmt(m['max_abs_change'])}.</p>",
+         f"<table><tr><th>sweep</th><th>mean σ over {html.escape(label_of(axes, ck))}s</th>"
+         f"<th>mean σ over {html.escape(label_of(axes, rk))}s</th><th>study's conclusion</th></tr>"]
+    for lab, v in zip(labels, m["verdicts"]):
+        v = v or {}
+        holds = {True: "holds", False: "does not hold"}.get(v.get("holds"), "–")
+        h.append(f"<tr><td>{html.escape(lab)}</td><td>{fmt(v.get('mean_sigma_over_columns'))}</td>"
+                 f"<td>{fmt(v.get('mean_sigma_over_rows'))}</td><td>{holds}</td></tr>")
+    h.append("</table>")
+    for ob, o in m["obstacles"].items():
+        h.append(f"<h3>{html.escape(ob)}</h3><table><tr><th>{html.escape(label_of(axes, rk))} \\ "
+                 f"{html.escape(label_of(axes, ck))}</th>")
+        h += [f"<th>{html.escape(value_text(axes, ck, c))}</th>" for c in column_values]
+        h.append("</tr>")
+        for i, rv in enumerate(row_values):
+            h.append(f"<tr><th>{html.escape(value_text(axes, rk, rv))}</th>")
+            for j in range(len(column_values)):
+                vals = " → ".join(fmt(t[i][j]) for t in o["fstar"])
+                st_v = o["study_fstar"][i][j] if o["study_fstar"] else None
+                h.append(f"<td>{vals} ({fmt(o['change_first_to_last'][i][j], sign=True)})"
+                         + (f"<br><small>study {fmt(st_v)}</small>" if finite(st_v) else "") + "</td>")
+            h.append("</tr>")
+        h.append("</table><p>mean |ΔF*| " + fmt(o["mean_abs_change"]) + ", largest " + fmt(o["max_abs_change"])
+                 + "; mean |F* − study|: " + ", ".join(f"{html.escape(x)} {fmt(d)}" for x, d in
+                                                        zip(labels, o["mean_abs_difference_to_study"])) + "</p>")
+    return h
 
 
 def page(res, sweeps):
@@ -159,62 +211,48 @@ def page(res, sweeps):
     if bad:
         h.append("<p class=warn>Incomplete sweep reports (their gaps show as –): "
                  + ", ".join(html.escape(s["folder"]) for s in bad) + "</p>")
-    h.append(f"<p>Over all obstacles and cells: mean |ΔF*| {fmt(res['mean_abs_change'])}, "
-             f"largest {fmt(res['max_abs_change'])}.</p>")
-    h.append("<table><tr><th>sweep</th><th>single-obstacle peak (N)</th><th>mean σ over "
-             f"{html.escape(label_of(axes, ck))}s</th><th>mean σ over {html.escape(label_of(axes, rk))}s</th>"
-             "<th>study's conclusion</th></tr>")
-    for s in res["sweeps"]:
-        v = s["verdict"] or {}
-        holds = {True: "holds", False: "does not hold"}.get(v.get("holds"), "–")
-        h.append(f"<tr><td>{html.escape(s['label'])}</td><td>{fmt(s['reference_peak_N'], 1)}</td>"
-                 f"<td>{fmt(v.get('mean_sigma_over_columns'))}</td><td>{fmt(v.get('mean_sigma_over_rows'))}</td>"
-                 f"<td>{holds}</td></tr>")
-    h.append("</table>")
-    for ob, o in res["obstacles"].items():
-        h.append(f"<h3>{html.escape(ob)}</h3><table><tr><th>{html.escape(label_of(axes, rk))} \\ "
-                 f"{html.escape(label_of(axes, ck))}</th>")
-        h += [f"<th>{html.escape(value_text(axes, ck, c))}</th>" for c in res["column_values"]]
-        h.append("</tr>")
-        for i, rv in enumerate(res["row_values"]):
-            h.append(f"<tr><th>{html.escape(value_text(axes, rk, rv))}</th>")
-            for j in range(len(res["column_values"])):
-                vals = " → ".join(fmt(t[i][j]) for t in o["fstar"])
-                st_v = o["study_fstar"][i][j] if o["study_fstar"] else None
-                h.append(f"<td>{vals} ({fmt(o['change_first_to_last'][i][j], sign=True)})"
-                         + (f"<br><small>study {fmt(st_v)}</small>" if finite(st_v) else "") + "</td>")
-            h.append("</tr>")
-        h.append("</table><p>mean |ΔF*| " + fmt(o["mean_abs_change"]) + ", largest " + fmt(o["max_abs_change"])
-                 + "; mean |F* − study|: " + ", ".join(f"{html.escape(x)} {fmt(d)}" for x, d in
-                                                        zip(labels, o["mean_abs_difference_to_study"])) + "</p>")
+    h.append("<table><tr><th>sweep</th><th>single-obstacle peak (N)</th></tr>" + "".join(
+        f"<tr><td>{html.escape(s['label'])}</td><td>{fmt(s['reference_peak_N'], 1)}</td></tr>" for s in res["sweeps"])
+             + "</table>")
+    args = (axes, rk, ck, res["row_values"], res["column_values"], labels)
+    h += measure_html(res, "F* of the peak force", *args)
+    if "smoothed" in res:
+        h += measure_html(res["smoothed"], f"F* of the peak of the {1000 * res['smoothed']['window_s']:g} ms "
+                                           "running mean", *args)
     h.append("<p><img src='compare_fstar.png' alt='F* of the last sweep against the first'></p></body></html>")
     return "\n".join(h)
 
 
 def plot(png, res, sweeps):
+    """The last sweep's F* against the first's: a row of panels per measure, one panel per obstacle."""
+    measures = [("peak", res)] + ([(f"{1000 * res['smoothed']['window_s']:g} ms mean", res["smoothed"])]
+                                  if "smoothed" in res else [])
     obs = list(res["obstacles"])
-    fig, axes = plt.subplots(1, len(obs), figsize=(4 * len(obs), 3.8), constrained_layout=True, squeeze=False)
-    top = 0.1
-    for ax, ob in zip(axes[0], obs):
-        o = res["obstacles"][ob]
-        xs, ys = cells(o["fstar"][0]), cells(o["fstar"][-1])
-        pts = [(x, y) for x, y in zip(xs, ys) if finite(x) and finite(y)]
-        if o["study_fstar"]:
-            sv = cells(o["study_fstar"])
-            sp = [(x, s) for x, s in zip(xs, sv) if finite(x) and finite(s)]
-            ax.plot([p[0] for p in sp], [p[1] for p in sp], "x", color="0.6", label="study (y) vs first")
-            top = max([top] + [p[1] for p in sp])
-        ax.plot([p[0] for p in pts], [p[1] for p in pts], "o", label=f"{sweeps[-1]['label']} (y)")
-        top = max([top] + [v for p in pts for v in p])
-        ax.set_title(ob)
-        ax.set_xlabel(f"F* at {sweeps[0]['label']}")
-        ax.set_ylabel("F*")
-        ax.grid(alpha=0.3)
-    for ax in axes[0]:
-        ax.plot([0, 1.1 * top], [0, 1.1 * top], "k-", lw=0.8, label="no change")
-        ax.set_xlim(0, 1.1 * top)
-        ax.set_ylim(0, 1.1 * top)
-    axes[0][0].legend(fontsize=7)
+    fig, axes = plt.subplots(len(measures), len(obs), figsize=(4 * len(obs), 3.8 * len(measures)),
+                             constrained_layout=True, squeeze=False)
+    for row, (name, m) in enumerate(measures):
+        top = 0.1
+        for ax, ob in zip(axes[row], obs):
+            o = m["obstacles"].get(ob)
+            if not o:
+                continue
+            xs, ys = cells(o["fstar"][0]), cells(o["fstar"][-1])
+            pts = [(x, y) for x, y in zip(xs, ys) if finite(x) and finite(y)]
+            if o["study_fstar"]:
+                sp = [(x, v) for x, v in zip(xs, cells(o["study_fstar"])) if finite(x) and finite(v)]
+                ax.plot([p[0] for p in sp], [p[1] for p in sp], "x", color="0.6", label="the study's F*")
+                top = max([top] + [p[1] for p in sp])
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], "o", label=f"F* at {sweeps[-1]['label']}")
+            top = max([top] + [v for p in pts for v in p])
+            ax.set_title(f"{ob}: F* of the {name}", fontsize=10)
+            ax.set_xlabel(f"F* at {sweeps[0]['label']}")
+            ax.set_ylabel("F*")
+            ax.grid(alpha=0.3)
+        for ax in axes[row]:
+            ax.plot([0, 1.1 * top], [0, 1.1 * top], "k-", lw=0.8, label="no change")
+            ax.set_xlim(0, 1.1 * top)
+            ax.set_ylim(0, 1.1 * top)
+        axes[row][0].legend(fontsize=7)
     fig.savefig(png, dpi=110)
     plt.close(fig)
 

@@ -36,8 +36,9 @@ def value_text(axis, v):
 
 
 def load_run(out, run, kind, problems, notes):
-    """(peaks {obstacle: (peak N, time s)}, status) of one run, or (None, status).
-    A peak in the last sample is noted: the force may still have been growing."""
+    """(forces {obstacle: series}, peaks {obstacle: (peak N, time s)}, status)
+    of one run, or (None, None, status). A peak in the last sample is noted:
+    the force may still have been growing."""
     folder = os.path.join(out, run["folder"])
     status = "missing"
     try:
@@ -47,18 +48,18 @@ def load_run(out, run, kind, problems, notes):
         pass
     if status != "completed":
         problems.append(f"{run['folder']}: status {status} (not completed; run `damsph sweep` again to resume)")
-        return None, status
+        return None, None, status
     try:
         forces = st.read_forces(os.path.join(folder, "forces.csv"))
     except st.MissingForces as e:
         problems.append(str(e))
-        return None, status
+        return None, None, status
     peaks = {k: st.peak(v, kind) for k, v in forces.items()}
     for k, v in forces.items():
         if len(v["t"]) > 1 and peaks[k][1] >= v["t"][-1]:
             notes.append(f"{run['name']}: the force on {k} peaks at the end of the run ({v['t'][-1]:g} s); "
                          "it may still have been growing (a longer time.end would tell)")
-    return peaks, status
+    return forces, peaks, status
 
 
 def flow_picture(out, run, peak_time, png):
@@ -214,11 +215,13 @@ def main():
     problems = []
     notes = []  # worth knowing, but the report is complete
 
-    peaks, status = {}, {}
+    forces, peaks, status = {}, {}, {}
     for r in sweep["runs"]:
-        peaks[r["name"]], status[r["name"]] = load_run(out, r, kind, problems, notes)
+        forces[r["name"]], peaks[r["name"]], status[r["name"]] = load_run(out, r, kind, problems, notes)
     refs = [r for r in sweep["runs"] if r["group"] == "reference"]
     runs = [r for r in sweep["runs"] if r["group"] == "sweep"]
+    if not refs:
+        problems.append("the sweep has no [sweep.reference] run: F* cannot be formed (peak forces are listed)")
 
     def reference_of(run):
         for ref in refs:
@@ -226,21 +229,6 @@ def main():
                 return ref
         return None
 
-    fstars, ref_peak = {}, {}
-    if not refs:
-        problems.append("the sweep has no [sweep.reference] run: F* cannot be formed (peak forces are listed)")
-    for r in runs:
-        ref = reference_of(r)
-        if peaks[r["name"]] is None or ref is None or peaks[ref["name"]] is None:
-            continue
-        ref_peaks = peaks[ref["name"]]
-        ref_name = sorted(ref_peaks, key=st.natural_key)[0]
-        if len(ref_peaks) > 1:
-            problems.append(f"{ref['name']}: {len(ref_peaks)} obstacles; F* uses the first, '{ref_name}'")
-        ref_peak[r["name"]] = (ref["name"], ref_peaks[ref_name][0])
-        fstars[r["name"]] = st.fstar({k: v[0] for k, v in peaks[r["name"]].items()}, ref_peaks[ref_name][0])
-
-    obstacles = sorted({ob for r in runs if peaks[r["name"]] for ob in peaks[r["name"]]}, key=st.natural_key)
     row_vals = row_axis["values"]
     col_vals = col_axis["values"] if col_axis else [None]
 
@@ -257,81 +245,111 @@ def main():
     for a in other:
         groups = [dict(g, **{a["key"]: v}) for g in groups for v in a["values"]]
     study = st.read_study(rep["study"]) if rep.get("study") else None
-    summary = {"force": kind, "rows": rep["rows"], "columns": rep["columns"], "groups": [], "runs": [],
+
+    def section(peaks, tag, what):
+        """F* tables, sigmas, plots and verdict of one peak measure (peaks:
+        {run: {obstacle: (peak, time)}}); tag names its plots, what heads it."""
+        fstars, ref_peak = {}, {}
+        for r in runs:
+            ref = reference_of(r)
+            if peaks[r["name"]] is None or ref is None or peaks[ref["name"]] is None:
+                continue
+            ref_peaks = peaks[ref["name"]]
+            ref_name = sorted(ref_peaks, key=st.natural_key)[0]
+            if len(ref_peaks) > 1 and not tag:
+                problems.append(f"{ref['name']}: {len(ref_peaks)} obstacles; F* uses the first, '{ref_name}'")
+            ref_peak[r["name"]] = (ref["name"], ref_peaks[ref_name][0])
+            fstars[r["name"]] = st.fstar({k: v[0] for k, v in peaks[r["name"]].items()}, ref_peaks[ref_name][0])
+        obstacles = sorted({ob for r in runs if peaks[r["name"]] for ob in peaks[r["name"]]}, key=st.natural_key)
+        body, gsums = [f"<h2>{html.escape(what)}</h2>"], []
+        all_row_sig, all_col_sig = [], []
+        study_row_sig, study_col_sig = [], []  # the study's tables on the same cells
+        for gi, g in enumerate(groups):
+            gname = ", ".join(f"{axes[k]['label']} = {value_text(axes[k], v)}" for k, v in g.items())
+            gsum = {"values": g, "obstacles": {}}
+            if gname:
+                body.append(f"<h3>{html.escape(gname)}</h3>")
+            tabs = {}
+            for k, ob in enumerate(obstacles):
+                table = [[(fstars.get(r["name"], {}).get(ob) if (r := find_run(g, rv, cv)) else None)
+                          for cv in col_vals] for rv in row_vals]
+                sr, sc = st.table_sigmas(table)
+                all_row_sig += sr
+                all_col_sig += sc
+                stab = None
+                if study and (k + 1) in study:
+                    stab = st.study_table(study[k + 1], rep["study_rows"], rep["study_columns"] or None, row_vals,
+                                          col_vals if col_axis else None)
+                tabs[ob] = (table, stab)
+                if stab:
+                    ssr, ssc = st.table_sigmas(stab)
+                    study_row_sig += ssr
+                    study_col_sig += ssc
+                tables = html_table(f"F* of {ob} (damsph)", row_axis, col_axis, row_vals,
+                                    col_vals if col_axis else ["F*"], table, change_row=col_axis is None)
+                if stab:
+                    tables += html_table(f"F* of column {k + 1} (the study)", row_axis, col_axis, row_vals,
+                                         col_vals if col_axis else ["F*"], stab)
+                body.append(f"<div class=pair>{tables}</div>")
+                gsum["obstacles"][ob] = {"fstar": table, "sigma_rows": sr, "sigma_columns": sc, "study_fstar": stab}
+                if len(row_vals) >= 2:
+                    gsum["obstacles"][ob]["change_first_to_last_row"] = [
+                        (table[-1][j] - table[0][j]) if table[-1][j] is not None and table[0][j] is not None
+                        else None for j in range(len(col_vals))]
+            gsums.append(gsum)
+            if obstacles:
+                def get(ob, i, j, tabs=tabs):
+                    return tabs[ob][0][i][j]
+
+                def get_t(ob, j, i, tabs=tabs):
+                    return tabs[ob][0][i][j]
+
+                def sget(k, i, j, tabs=tabs):
+                    s = tabs[obstacles[k]][1]
+                    return s[i][j] if s else None
+
+                def sget_t(k, j, i, tabs=tabs):
+                    s = tabs[obstacles[k]][1]
+                    return s[i][j] if s else None
+
+                png = f"fstar{tag}_vs_{row_axis['label']}_{gi}.png"
+                plot_fstar(os.path.join(out, png), obstacles, row_axis, row_vals, col_axis, col_vals, get,
+                           sget if study else None)
+                body.append(f"<p><img src='{png}' alt='F* against {html.escape(row_axis['label'])}'></p>")
+                if col_axis:
+                    png = f"fstar{tag}_vs_{col_axis['label']}_{gi}.png"
+                    plot_fstar(os.path.join(out, png), obstacles, col_axis, col_vals, row_axis, row_vals, get_t,
+                               sget_t if study else None)
+                    body.append(f"<p><img src='{png}' alt='F* against {html.escape(col_axis['label'])}'></p>")
+        verdict = None
+        if col_axis and obstacles:
+            a, b, sentence = st.spread_verdict(all_row_sig, all_col_sig, row_axis["label"] + "s",
+                                               col_axis["label"] + "s")
+            verdict = {"mean_sigma_over_columns": a, "mean_sigma_over_rows": b, "sentence": "damsph: " + sentence,
+                       "holds": bool(a > b)}
+            if study_row_sig:
+                sa, sb, ssent = st.spread_verdict(study_row_sig, study_col_sig, row_axis["label"] + "s",
+                                                  col_axis["label"] + "s")
+                verdict.update(study_mean_sigma_over_columns=sa, study_mean_sigma_over_rows=sb,
+                               study_sentence="The study's own F* on the same cells: " + ssent)
+        return body, gsums, verdict, fstars, ref_peak
+
+    peak_name = "the maximum over time of the streamwise force Fx" if kind == "Fx" else "the maximum of |F| over time"
+    body, gsums, verdict, fstars, ref_peak = section(peaks, "", f"F* of the peak force ({peak_name})")
+    summary = {"force": kind, "rows": rep["rows"], "columns": rep["columns"], "groups": gsums, "runs": [],
                "problems": problems}
-    body = []
-    all_row_sig, all_col_sig = [], []
-    study_row_sig, study_col_sig = [], []  # the study's tables on the same cells
-    for gi, g in enumerate(groups):
-        gname = ", ".join(f"{axes[k]['label']} = {value_text(axes[k], v)}" for k, v in g.items())
-        gsum = {"values": g, "obstacles": {}}
-        if gname:
-            body.append(f"<h3>{html.escape(gname)}</h3>")
-        tabs = {}
-        for k, ob in enumerate(obstacles):
-            table = [[(fstars.get(r["name"], {}).get(ob) if (r := find_run(g, rv, cv)) else None) for cv in col_vals]
-                     for rv in row_vals]
-            sr, sc = st.table_sigmas(table)
-            all_row_sig += sr
-            all_col_sig += sc
-            stab = None
-            if study and (k + 1) in study:
-                stab = st.study_table(study[k + 1], rep["study_rows"], rep["study_columns"] or None, row_vals,
-                                      col_vals if col_axis else None)
-            tabs[ob] = (table, stab)
-            if stab:
-                ssr, ssc = st.table_sigmas(stab)
-                study_row_sig += ssr
-                study_col_sig += ssc
-            tables = html_table(f"F* of {ob} (damsph)", row_axis, col_axis, row_vals,
-                                col_vals if col_axis else ["F*"], table, change_row=col_axis is None)
-            if stab:
-                tables += html_table(f"F* of column {k + 1} (the study)", row_axis, col_axis, row_vals,
-                                     col_vals if col_axis else ["F*"], stab)
-            body.append(f"<div class=pair>{tables}</div>")
-            gsum["obstacles"][ob] = {"fstar": table, "sigma_rows": sr, "sigma_columns": sc, "study_fstar": stab}
-            if len(row_vals) >= 2:
-                gsum["obstacles"][ob]["change_first_to_last_row"] = [
-                    (table[-1][j] - table[0][j]) if table[-1][j] is not None and table[0][j] is not None else None
-                    for j in range(len(col_vals))]
-        summary["groups"].append(gsum)
-        if obstacles:
-            def get(ob, i, j, tabs=tabs):
-                return tabs[ob][0][i][j]
-
-            def get_t(ob, j, i, tabs=tabs):
-                return tabs[ob][0][i][j]
-
-            def sget(k, i, j, tabs=tabs):
-                s = tabs[obstacles[k]][1]
-                return s[i][j] if s else None
-
-            def sget_t(k, j, i, tabs=tabs):
-                s = tabs[obstacles[k]][1]
-                return s[i][j] if s else None
-
-            png = f"fstar_vs_{row_axis['label']}_{gi}.png"
-            plot_fstar(os.path.join(out, png), obstacles, row_axis, row_vals, col_axis, col_vals, get,
-                       sget if study else None)
-            body.append(f"<p><img src='{png}' alt='F* against {html.escape(row_axis['label'])}'></p>")
-            if col_axis:
-                png = f"fstar_vs_{col_axis['label']}_{gi}.png"
-                plot_fstar(os.path.join(out, png), obstacles, col_axis, col_vals, row_axis, row_vals, get_t,
-                           sget_t if study else None)
-                body.append(f"<p><img src='{png}' alt='F* against {html.escape(col_axis['label'])}'></p>")
-
-    verdict = None
-    if col_axis and obstacles:
-        a, b, sentence = st.spread_verdict(all_row_sig, all_col_sig, row_axis["label"] + "s", col_axis["label"] + "s")
-        verdict = {"mean_sigma_over_columns": a, "mean_sigma_over_rows": b, "sentence": "damsph: " + sentence,
-                   "holds": bool(a > b)}
-        if study_row_sig:
-            sa, sb, ssent = st.spread_verdict(study_row_sig, study_col_sig, row_axis["label"] + "s",
-                                              col_axis["label"] + "s")
-            verdict.update(study_mean_sigma_over_columns=sa, study_mean_sigma_over_rows=sb,
-                           study_sentence="The study's own F* on the same cells: " + ssent)
+    if verdict:
         summary["verdict"] = verdict
-
+    window = float(rep.get("smooth") or 0)
+    smoothed_peaks, sm_fstars = {}, {}
+    if window > 0:
+        smoothed_peaks = {name: ({k: st.peak(v, kind, window) for k, v in f.items()} if f else None)
+                          for name, f in forces.items()}
+        sbody, sgsums, sverdict, sm_fstars, _ = section(
+            smoothed_peaks, "_smoothed", f"F* of the peak of the {1000 * window:g} ms running mean "
+                                         "(the sustained load, without the short impact spike)")
+        summary["smoothed"] = {"window_s": window, "groups": sgsums, "verdict": sverdict}
+        body += sbody
     # Per run: peaks, reference, status, flow picture.
     run_rows = []
     for r in sweep["runs"]:
@@ -350,6 +368,15 @@ def main():
             "peak_time_s": {k: v[1] for k, v in p.items()} if p else None,
             "reference": ref_peak.get(r["name"], (None, None))[0], "fstar": fstars.get(r["name"]), "flow_png": png})
         peak_txt = ", ".join(f"{k} {v[0]:.3g} N at {v[1]:.3f} s" for k, v in sorted(p.items())) if p else "–"
+        if window > 0:
+            sp = smoothed_peaks.get(r["name"])
+            summary["runs"][-1].update(
+                peak_force_smoothed_N={k: v[0] for k, v in sp.items()} if sp else None,
+                peak_time_smoothed_s={k: v[1] for k, v in sp.items()} if sp else None,
+                fstar_smoothed=sm_fstars.get(r["name"]))
+            if sp:
+                peak_txt += "; running mean: " + ", ".join(f"{k} {v[0]:.3g} N at {v[1]:.3f} s"
+                                                           for k, v in sorted(sp.items()))
         run_rows.append(f"<tr><td>{html.escape(r['name'])}</td><td>{status[r['name']]}</td>"
                         f"<td>{r.get('wall_seconds', 0):.1f}</td><td>{html.escape(peak_txt)}</td></tr>"
                         + (f"<tr><td colspan=4><img src='{png}' alt='flow near the bed'></td></tr>" if png else ""))
@@ -358,7 +385,6 @@ def main():
     summary["notes"] = notes
     with open(os.path.join(out, "summary.json"), "w") as f:
         json.dump(finite_or_null(summary), f, indent=1, allow_nan=False)
-    peak_name = "the maximum over time of the streamwise force Fx" if kind == "Fx" else "the maximum of |F| over time"
     page = ["<!doctype html><html><head><meta charset=utf-8><title>damsph sweep</title><style>"
             "body{font-family:sans-serif;max-width:75em;margin:1em auto}table{border-collapse:collapse;margin:0.5em 0}"
             "td,th{border:1px solid #bbb;padding:2px 8px;text-align:right}.warn{color:#a00}"
@@ -368,7 +394,10 @@ def main():
             f"{' (quick)' if sweep['quick'] else ''}</h1>",
             f"<p>Peak force: {peak_name} on each obstacle. F* is the peak over the peak on the single obstacle "
             "of the reference run; σ is the population standard deviation of a row (over the columns) or a "
-            "column (over the rows).</p>"]
+            "column (over the rows)."
+            + (f" A second set of tables takes the peak of the force's centred {1000 * window:g} ms running mean: "
+               "the load the flow sustains, without the impact spike of the first few milliseconds, which "
+               "depends more on the particle spacing." if window > 0 else "") + "</p>"]
     if problems:
         page.append("<p class=warn><b>Incomplete:</b></p><ul class=warn>" +
                     "".join(f"<li>{html.escape(p)}</li>" for p in problems) + "</ul>")
@@ -378,6 +407,10 @@ def main():
         page.append(f"<p><b>{html.escape(verdict['sentence'])}</b></p>")
         if "study_sentence" in verdict:
             page.append(f"<p>{html.escape(verdict['study_sentence'])}</p>")
+        sv = summary.get("smoothed", {}).get("verdict")
+        if sv:
+            page.append(f"<p><b>With the {1000 * window:g} ms running-mean peaks, "
+                        f"{html.escape(sv['sentence'][0].lower() + sv['sentence'][1:])}</b></p>")
         if sweep["quick"]:
             page.append("<p class=warn>A quick sweep: a subset of the table on a coarse lattice, to show that the "
                         "chain works. Its F* are not converged; compare the study with the full sweep.</p>")

@@ -49,15 +49,38 @@ def read_forces(path):
     return out
 
 
-def peak(series, kind="Fx"):
+def running_mean(t, y, window):
+    """Centred running mean of y over `window` seconds (n = round(window / dt)
+    samples of the median spacing, the ends padded with the end values);
+    y itself when the window spans at most one sample."""
+    if window <= 0 or len(t) < 3:
+        return list(y)
+    dts = sorted(b - a for a, b in zip(t, t[1:]))
+    n = int(round(window / dts[len(dts) // 2]))
+    if n <= 1:
+        return list(y)
+    pad = n // 2
+    yp = [y[0]] * pad + list(y) + [y[-1]] * (n - 1 - pad)
+    out, acc = [], sum(yp[:n])
+    for i in range(len(y)):
+        out.append(acc / n)
+        if i + n < len(yp):
+            acc += yp[i + n] - yp[i]
+    return out
+
+
+def peak(series, kind="Fx", window=0.0):
     """(peak, time of peak) of one obstacle's force history: the largest
-    streamwise force Fx, or the largest magnitude |F|."""
+    streamwise force Fx, or the largest magnitude |F|; with a window (s), of
+    its centred running mean (the sustained load, without the short impact
+    spike that a dam-break front gives on a wall)."""
     if kind == "Fx":
         vals = series["Fx"]
     elif kind == "magnitude":
         vals = [math.sqrt(x * x + y * y + z * z) for x, y, z in zip(series["Fx"], series["Fy"], series["Fz"])]
     else:
         raise ValueError(f"unknown peak kind {kind!r}")
+    vals = running_mean(series["t"], vals, window)
     i = max(range(len(vals)), key=lambda k: vals[k])
     return vals[i], series["t"][i]
 

@@ -26,7 +26,7 @@ SP, AN = "obstacle[0].array.spacing", "obstacle[0].array.angle"
 STUDY = {"column_1": [[0.6, 1.0], [1.0, 1.1]], "column_2": [[0.5, 1.3], [0.1, 0.9]]}
 
 
-def make_sweep(folder, dx, tables, ref_peak, complete=True, spacings=(1.5, 3)):
+def make_sweep(folder, dx, tables, ref_peak, complete=True, spacings=(1.5, 3), smoothed=None):
     os.makedirs(os.path.join(folder, "runs", "reference"))
     with open(os.path.join(folder, "runs", "reference", "case.toml"), "w") as f:
         f.write(f"[tank]\nmin = [0, 0, 0]\n\n[particles]\ndx = {dx}  # m\nh_over_dx = 1.3\n")
@@ -38,6 +38,9 @@ def make_sweep(folder, dx, tables, ref_peak, complete=True, spacings=(1.5, 3)):
                "groups": [{"obstacles": {ob: {"fstar": t, "study_fstar": STUDY[ob]} for ob, t in tables.items()}}],
                "runs": [{"name": "reference", "group": "reference", "peak_force_N": {"column_1": ref_peak}}],
                "verdict": {"mean_sigma_over_columns": 0.3, "mean_sigma_over_rows": 0.1, "holds": True}}
+    if smoothed:
+        summary["smoothed"] = {"window_s": 0.02, "groups": [{"obstacles": {ob: {"fstar": t} for ob, t in smoothed.items()}}],
+                               "verdict": {"mean_sigma_over_columns": 0.1, "mean_sigma_over_rows": 0.2, "holds": False}}
     with open(os.path.join(folder, "summary.json"), "w") as f:
         json.dump(summary, f)
 
@@ -78,6 +81,23 @@ with tempfile.TemporaryDirectory() as d:
     page = open(os.path.join(out, "compare.html")).read()
     check("1.000 → 0.900 (-0.100)" in page and "study 0.600" in page, "the page shows both F*, the change and the study")
     check(os.path.getsize(os.path.join(out, "compare_fstar.png")) > 1000, "the plot is written")
+
+    check("smoothed" not in res, "no running-mean section when the sweeps have none")
+
+    # With running-mean F* in both sweeps, they are compared too.
+    a2, b2, out2 = (os.path.join(d, x) for x in ("coarse2", "fine2", "cmp_s"))
+    make_sweep(a2, 0.0225, coarse, 40.0, smoothed={"column_1": [[1.0, 1.5], [1.0, 1.2]], "column_2": [[0.5, 1.0], [0.3, 0.9]]})
+    make_sweep(b2, 0.015, fine, 52.5, smoothed={"column_1": [[1.1, 1.5], [1.0, 1.3]], "column_2": [[0.5, 1.1], [0.3, 0.9]]})
+    r = compare(out2, a2, b2)
+    with open(os.path.join(out2, "compare.json")) as f:
+        res2 = json.load(f)
+    sm = res2.get("smoothed", {})
+    check(r.returncode == 0 and sm.get("window_s") == 0.02 and abs(sm["max_abs_change"] - 0.1) < 1e-12
+          and abs(sm["mean_abs_change"] - 0.3 / 8) < 1e-12,
+          f"the running-mean F* are compared (mean {sm.get('mean_abs_change')}, largest {sm.get('max_abs_change')})")
+    check([v["holds"] for v in sm["verdicts"]] == [False, False] and res2["verdicts"][0]["holds"],
+          "each measure keeps its own verdicts")
+    check("20 ms running mean" in open(os.path.join(out2, "compare.html")).read(), "the page has the second section")
 
     # Another table layout is refused, and so is a folder without a report.
     c = os.path.join(d, "other")

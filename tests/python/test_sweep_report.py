@@ -22,20 +22,22 @@ def check(cond, what):
     failures += 0 if cond else 1
 
 
-def write_run(out, name, peaks, t_peak=0.3):
-    """A completed run folder whose forces.csv has Fx = peak * sin(pi t / (2 t_peak)) on each column."""
+def write_run(out, name, peaks, t_peak=0.3, dt=0.01, spikes=None):
+    """A completed run folder whose forces.csv has Fx = peak * sin(pi t / (2 t_peak)) on each column,
+    sampled every dt to 0.6 s, plus spikes[column] N over 0.05 <= t < 0.052 s (an impact)."""
     folder = os.path.join(out, "runs", name)
     os.makedirs(folder)
     with open(os.path.join(folder, "summary.json"), "w") as f:
         json.dump({"status": "completed", "wall_seconds": 1.0}, f)
     with open(os.path.join(folder, "forces.csv"), "w") as f:
         f.write("time,obstacle,Fx,Fy,Fz,Mx,My,Mz\n")
-        for k in range(61):
-            t = 0.01 * k
+        for k in range(int(round(0.6 / dt)) + 1):
+            t = dt * k
             s = math.sin(math.pi * t / (2 * t_peak)) if t <= 2 * t_peak else 0.0
             f.write(f"{t:.3f},tank,{1000 * s:.9g},0,-700,0,0,0\n")
             for ob, p in peaks.items():
-                f.write(f"{t:.3f},{ob},{p * s:.9g},0.1,0,0,0,0\n")
+                spike = (spikes or {}).get(ob, 0.0) if 0.05 - 1e-9 <= t < 0.052 - 1e-9 else 0.0
+                f.write(f"{t:.3f},{ob},{p * s + spike:.9g},0.1,0,0,0,0\n")
 
 
 def sweep_json(out, axes, report, runs, quick=False):
@@ -121,6 +123,33 @@ with tempfile.TemporaryDirectory() as d:
     check(not s["notes"] and len(s3["notes"]) == 3 and all("dx-0.015m" in n and "end of the run" in n for n in s3["notes"]),
           f"peaks in the last sample are noted ({s3['notes']})")
     check("change 0.0225 m → 0.015 m" in page3 and "-0.167 (-17 %)" in page3, "the change row in report.html")
+
+    # [sweep.report] smooth: a second set of F* from the peaks of the running
+    # mean. Every column is struck by the same 100 N, 2 ms impact spike that
+    # the single column gets, so raw F* is about 1 everywhere; the sustained
+    # loads (30, 16 N against 20 N) give F* 1.5 and 0.8.
+    out5 = os.path.join(d, "smooth")
+    rep5 = dict(rep3, smooth=0.02)
+    runs5 = [("dx-0.0225m", "sweep", {DX: 0.0225}), ("dx-0.015m", "sweep", {DX: 0.015}),
+             ("reference", "reference", {})]
+    for name in ("dx-0.0225m", "dx-0.015m"):
+        write_run(out5, name, {"column_1": 30, "column_2": 16}, dt=0.001, spikes={"column_1": 100, "column_2": 100})
+    write_run(out5, "reference", {"column_1": 20}, dt=0.001, spikes={"column_1": 100})
+    sweep_json(out5, axes3, rep5, runs5)
+    code5, s5, page5 = report(out5)
+    raw = s5["groups"][0]["obstacles"]
+    sm = s5["smoothed"]["groups"][0]["obstacles"] if "smoothed" in s5 else {}
+    check(code5 == 0 and abs(raw["column_1"]["fstar"][0][0] - 1) < 0.05 and abs(raw["column_2"]["fstar"][0][0] - 1) < 0.05,
+          f"raw F*: the spike over the spike, about 1 ({raw['column_1']['fstar']}, {raw['column_2']['fstar']})")
+    check(sm and abs(sm["column_1"]["fstar"][1][0] - 1.5) < 0.02 and abs(sm["column_2"]["fstar"][1][0] - 0.8) < 0.02,
+          f"running-mean F*: the sustained loads, 1.5 and 0.8 ({sm and sm['column_1']['fstar']})")
+    check(s5.get("smoothed", {}).get("window_s") == 0.02 and "20 ms running mean" in page5
+          and os.path.exists(os.path.join(out5, "fstar_smoothed_vs_dx_0.png")),
+          "the window, the second set of tables and their plot in the report")
+    r5 = next(r for r in s5["runs"] if r["name"] == "reference")
+    check(abs(r5["peak_force_smoothed_N"]["column_1"] - 20) < 0.3 and r5["peak_force_N"]["column_1"] > 100,
+          "each run lists both peaks")
+    check("smoothed" not in s3 and "running mean" not in page3, "without smooth, no second set")
 
     # A run that did not finish: the report says so and exits 1.
     os.remove(os.path.join(out3, "runs", "dx-0.015m", "summary.json"))

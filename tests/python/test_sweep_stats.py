@@ -89,5 +89,22 @@ with tempfile.TemporaryDirectory() as d:
     except st.MissingForces as e:
         check("no such file" in str(e), f"a missing forces.csv is reported: {e}")
 
+# The running-mean peak: a 2 ms spike of 100 N early on a sustained 20 N hump
+# (as a front's impact before the load builds up). Raw, the spike is the
+# peak; over a 20 ms window the hump is (the spike adds only 100 * 2/20 N to
+# the 6 N under it), and a window of one sample is the raw series.
+ts = [0.001 * k for k in range(601)]
+hump = [20.0 * math.sin(math.pi * t / 0.6) for t in ts]
+spiky = [v + (100.0 if 60 <= k < 62 else 0.0) for k, v in enumerate(hump)]
+series = {"t": ts, "Fx": spiky, "Fy": [0.0] * len(ts), "Fz": [0.0] * len(ts)}
+p, tp = st.peak(series, "Fx")
+check(abs(p - spiky[61]) < 1e-12 and abs(tp - 0.061) < 1e-12, f"raw peak: the spike ({p:.2f} N at {tp:.3f} s)")
+ps, tps = st.peak(series, "Fx", 0.02)
+check(abs(ps - 20.0) < 0.05 * 20 and abs(tps - 0.3) < 0.02, f"20 ms running-mean peak: the hump ({ps:.2f} N at {tps:.3f} s)")
+check(st.peak(series, "Fx", 0.0011) == (p, tp), "a window of one sample leaves the series as it is")
+rm = st.running_mean(ts, [1.0 * k for k in range(len(ts))], 0.005)
+check(len(rm) == len(ts) and abs(rm[300] - 300.0) < 1e-9 and abs(rm[0] - (0 * 3 + 1 + 2) / 5) < 1e-9,
+      "the running mean is centred and keeps the series' length (ends padded)")
+
 print("all passed" if not failures else f"{failures} failed")
 sys.exit(1 if failures else 0)

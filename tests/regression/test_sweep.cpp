@@ -127,6 +127,7 @@ TEST(Sweep, TheStudyArraysExpandToItsTable) {
   EXPECT_EQ(names(quick), (std::vector<std::string>{"spacing-1.5D_angle-0deg", "spacing-1.5D_angle-90deg",
                                                     "spacing-3D_angle-0deg", "spacing-3D_angle-90deg", "reference"}));
   EXPECT_EQ(spec->report.study_rows, "spacing_D");
+  EXPECT_DOUBLE_EQ(spec->report.smooth, 0.02);
   EXPECT_TRUE(fs::exists(spec->report.study));
 
   const auto res = damsph::read_sweep(
@@ -138,10 +139,10 @@ TEST(Sweep, TheStudyArraysExpandToItsTable) {
 
   // Every run of both, full and quick, is a valid case (the layouts fit the tank, no columns overlap).
   for (const auto* name : {"column_array.toml", "column_array_resolution.toml"})
-    for (const bool quick : {false, true}) {
+    for (const bool q : {false, true}) {
       const auto f = (damsph::test::source_dir() / "cases/study/arrays" / name).string();
-      SCOPED_TRACE(f + (quick ? " --quick" : ""));
-      const auto plan = damsph::plan_sweep(f, {}, quick);
+      SCOPED_TRACE(f + (q ? " --quick" : ""));
+      const auto plan = damsph::plan_sweep(f, {}, q);
       for (std::size_t i = 0; i < plan.runs.size(); ++i)
         EXPECT_EQ(plan.cases[i].obstacles.size(), plan.runs[i].group == "reference" ? 1u : 3u) << plan.runs[i].name;
     }
@@ -159,6 +160,19 @@ TEST(Sweep, BadEntriesNameFileLineAndKey) {
     EXPECT_EQ(e.key(), "sweep.physics.c0");
     EXPECT_GT(e.line(), 20);
   }
+  // A negative running-mean window names its line and key; a valid one is kept.
+  for (const auto* w : {"-0.01", "\"20 ms\""}) {
+    const auto sfile = damsph::test::write_text(dir / "smooth.toml", tiny_sweep() + "[sweep.report]\nsmooth = " + w + "\n");
+    try {
+      damsph::read_sweep(sfile.string());
+      FAIL() << "smooth = " << w << " must be rejected";
+    } catch (const damsph::CaseError& e) {
+      EXPECT_EQ(e.key(), "sweep.report.smooth");
+      EXPECT_EQ(e.line(), 27);  // the line after [sweep.report]
+    }
+  }
+  const auto ok = damsph::test::write_text(dir / "smooth_ok.toml", tiny_sweep() + "[sweep.report]\nsmooth = 0.02\n");
+  EXPECT_DOUBLE_EQ(damsph::read_sweep(ok.string())->report.smooth, 0.02);
   // An override the case does not accept points at its [sweep] line.
   std::string neg = tiny_sweep("0.1", "[2, -3]");
   const auto nfile = damsph::test::write_text(dir / "neg.toml", neg);

@@ -248,7 +248,7 @@ std::optional<SweepSpec> read_sweep(const std::string& case_file) {
   if (const toml::node* pn = st->get("report")) {
     auto t = pn->as_table();
     if (!t) throw CaseError(F, line_of(*pn), "sweep.report", "expected a table");
-    allow_only(F, *t, "sweep.report", {"rows", "columns", "force", "study", "study_rows", "study_columns"});
+    allow_only(F, *t, "sweep.report", {"rows", "columns", "force", "smooth", "study", "study_rows", "study_columns"});
     rep.rows = read_string(F, *t, "sweep.report", "rows", rep.rows);
     rep.columns = read_string(F, *t, "sweep.report", "columns", rep.columns);
     for (const auto* k : {"rows", "columns"}) {
@@ -260,6 +260,12 @@ std::optional<SweepSpec> read_sweep(const std::string& case_file) {
     if (rep.force != "Fx" && rep.force != "magnitude")
       throw CaseError(F, line_of(*t->get("force")), "sweep.report.force",
                       fmt::format("unknown choice \"{}\"; expected one of \"Fx\", \"magnitude\"", rep.force));
+    if (const toml::node* sm = t->get("smooth")) {
+      const auto d = sm->value<double>();
+      if (!d || !(*d >= 0) || !(*d <= 10))
+        throw CaseError(F, line_of(*sm), "sweep.report.smooth", "expected a window in seconds, 0 to 10");
+      rep.smooth = *d;
+    }
     if (t->contains("study")) {
       const fs::path p = fs::absolute(fs::path(case_file).parent_path() / read_string(F, *t, "sweep.report", "study", ""))
                              .lexically_normal();
@@ -385,10 +391,10 @@ std::string sweep_json(const SweepSpec& spec, bool quick, const std::vector<Swee
   }
   const auto& r = spec.report;
   j += fmt::format(
-      "  ],\n  \"report\": {{\"rows\": {}, \"columns\": {}, \"force\": {}, \"study\": {}, \"study_rows\": {}, "
-      "\"study_columns\": {}}},\n",
-      json_string(r.rows), json_string(r.columns), json_string(r.force), json_string(r.study), json_string(r.study_rows),
-      json_string(r.study_columns));
+      "  ],\n  \"report\": {{\"rows\": {}, \"columns\": {}, \"force\": {}, \"smooth\": {}, \"study\": {}, "
+      "\"study_rows\": {}, \"study_columns\": {}}},\n",
+      json_string(r.rows), json_string(r.columns), json_string(r.force), r.smooth, json_string(r.study),
+      json_string(r.study_rows), json_string(r.study_columns));
   j += "  \"runs\": [\n";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const auto& run = runs[i];

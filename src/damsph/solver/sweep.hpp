@@ -46,6 +46,9 @@ struct SweepReportConfig {
   std::string force = "Fx";   // peak of "Fx" (streamwise) or "magnitude" (|F|)
   std::string study;          // absolute path of the study's F* table (CSV), empty if none
   std::string study_rows, study_columns;  // its column names matching rows and columns
+  // Width (s) of the centred running mean whose peak gives a second set of
+  // F* tables (the sustained load, without the short impact spike); 0: none.
+  double smooth = 0;
 };
 
 struct SweepSpec {
