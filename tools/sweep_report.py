@@ -409,8 +409,9 @@ def main():
             page.append(f"<p>{html.escape(verdict['study_sentence'])}</p>")
         sv = summary.get("smoothed", {}).get("verdict")
         if sv:
+            sent = sv["sentence"].removeprefix("damsph: ")
             page.append(f"<p><b>With the {1000 * window:g} ms running-mean peaks, "
-                        f"{html.escape(sv['sentence'][0].lower() + sv['sentence'][1:])}</b></p>")
+                        f"{html.escape(sent[0].lower() + sent[1:])}</b></p>")
         if sweep["quick"]:
             page.append("<p class=warn>A quick sweep: a subset of the table on a coarse lattice, to show that the "
                         "chain works. Its F* are not converged; compare the study with the full sweep.</p>")
