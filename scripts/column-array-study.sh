@@ -2,7 +2,7 @@
 # The reference study's column-array result in full (on demand; not part of
 # CI): the 3 x 3 sweep of cases/study/arrays/column_array.toml at the study's
 # dx = 0.0225 m, the same sweep at dx = 0.015 m, and how much F* moves between
-# the two. About 25 min and 1.5 h on two free cores. Resumable: run it again
+# the two. About 25 min and 2 h on two free cores. Resumable: run it again
 # to continue. Reports: OUT/dx-0.0225/report.html, OUT/dx-0.015/report.html,
 # OUT/compare.html (OUT defaults to build/column-arrays).
 set -euo pipefail
