@@ -87,16 +87,17 @@ def load_sweep(folder):
         p = refs[0]["peak_force_N"]
         ref_peak = p[sorted(p, key=st.natural_key)[0]]
     sm = summary.get("smoothed")
+    tables = {"peak": {ob: v["fstar"] for ob, v in summary["groups"][0]["obstacles"].items()}}
+    verdict = {"peak": summary.get("verdict")}
+    if sm:
+        tables["smoothed"] = {ob: v["fstar"] for ob, v in sm["groups"][0]["obstacles"].items()}
+        verdict["smoothed"] = sm.get("verdict")
     return {"folder": folder, "summary": summary, "rows": summary["rows"], "columns": summary["columns"],
             "row_values": axes.get(summary["rows"]), "column_values": axes.get(summary["columns"], [None]),
             "axes": sweep["axes"], "dx": dx, "label": f"dx = {dx:g} m" if dx else os.path.basename(folder.rstrip("/")),
-            "tables": {"peak": {ob: v["fstar"] for ob, v in summary["groups"][0]["obstacles"].items()}},
-            "study": {ob: v.get("study_fstar") for ob, v in summary["groups"][0]["obstacles"].items()},
-            "verdict": {"peak": summary.get("verdict")}, "window_s": sm["window_s"] if sm else None,
-            "complete": bool(summary.get("complete")), "reference_peak_N": ref_peak} | (
-        {} if not sm else {"tables": {"peak": {ob: v["fstar"] for ob, v in summary["groups"][0]["obstacles"].items()},
-                                      "smoothed": {ob: v["fstar"] for ob, v in sm["groups"][0]["obstacles"].items()}},
-                           "verdict": {"peak": summary.get("verdict"), "smoothed": sm.get("verdict")}})
+            "tables": tables, "study": {ob: v.get("study_fstar") for ob, v in summary["groups"][0]["obstacles"].items()},
+            "verdict": verdict, "window_s": sm["window_s"] if sm else None,
+            "complete": bool(summary.get("complete")), "reference_peak_N": ref_peak}
 
 
 def cells(table):
