@@ -24,9 +24,11 @@ add_library(damsph_core
   src/damsph/geometry/setup.cpp
   src/damsph/geometry/shapes.cpp
   src/damsph/geometry/stl.cpp
+  src/damsph/io/checkpoint_file.cpp
   src/damsph/io/files.cpp
   src/damsph/io/vtu.cpp
   src/damsph/output/water_level.cpp
+  src/damsph/output/writers.cpp
   src/damsph/solver/floating.cpp
   src/damsph/solver/simulation.cpp
   src/damsph/solver/run.cpp

@@ -1,6 +1,7 @@
 // damsph command line: arguments -> case -> library. Exit codes:
 // 0 success, 1 internal error, 2 bad input (case file, options, output
-// folder), 3 the run went unstable.
+// folder, checkpoint), 3 the run went unstable, 130 / 143 interrupted by
+// SIGINT / SIGTERM (after writing a checkpoint).
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -89,6 +90,19 @@ int validate(const std::string& suite_name, const std::string& out, const std::v
   }
   return all_ok ? 0 : 3;
 }
+// 0 completed (or stopped at time.max_steps), 3 unstable, 128 + signal
+// when interrupted (the run wrote a checkpoint: `damsph resume DIR`).
+int run_exit_code(const damsph::RunSummary& s) {
+  if (s.status == "unstable") {
+    std::cerr << "damsph: run unstable: " << s.reason << "\n";
+    return 3;
+  }
+  if (s.status == "interrupted") {
+    std::cerr << "damsph: interrupted: " << s.reason << "\n";
+    return 128 + s.signal;
+  }
+  return 0;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -112,6 +126,12 @@ int main(int argc, char** argv) {
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
   run->add_flag("--force", force, "replace an existing output folder");
   run->add_flag("--quiet", quiet, "no log lines or progress on the terminal");
+
+  auto* resume = app.add_subcommand("resume", "continue a stopped or interrupted run from its last checkpoint");
+  resume->add_option("DIR", out_dir, "run folder")->required();
+  resume->add_option("--set", sets, "time.end=T extends the run (the only change allowed; repeatable)");
+  resume->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
+  resume->add_flag("--quiet", quiet, "no log lines or progress on the terminal");
 
   auto* geometry = app.add_subcommand("geometry", "write the initial particles (VTU) and a preview PNG, without running");
   geometry->add_option("CASE", case_file, "case file (TOML)")->required();
@@ -160,6 +180,15 @@ int main(int argc, char** argv) {
 #endif
       return validate(suite_name, out_dir, sets, quick, force);
     }
+    if (*resume) {
+#ifdef _OPENMP
+      if (threads > 0) omp_set_num_threads(threads);
+#endif
+      damsph::RunOptions opt;
+      opt.progress = !quiet;
+      opt.console_log = !quiet;
+      return run_exit_code(damsph::resume_run(out_dir, sets, opt));
+    }
     const damsph::CaseConfig cfg = damsph::read_case(case_file, sets);
     if (*check) {
       std::cout << damsph::resolved_case_toml(cfg);
@@ -193,12 +222,7 @@ int main(int argc, char** argv) {
     opt.force = force;
     opt.progress = !quiet;
     opt.console_log = !quiet;
-    const auto s = damsph::run_case(cfg, opt);
-    if (s.status != "completed") {
-      std::cerr << "damsph: run unstable: " << s.reason << "\n";
-      return 3;
-    }
-    return 0;
+    return run_exit_code(damsph::run_case(cfg, opt));
   } catch (const damsph::CaseError& e) {
     std::cerr << "damsph: error: " << e.what() << "\n";
     return 2;

@@ -142,6 +142,8 @@ struct OutputConfig {
   std::vector<Real> profile_times;  // s, increasing: free-surface profiles
   Real profile_spacing = 0;     // m between profile points (default: dx)
   Real profile_y = 0;           // 3D: y of the profile line, m (default: tank centre)
+  Real checkpoint_interval = 0;  // simulated s between checkpoints (0 = none on simulated time)
+  Real checkpoint_wall = 600;    // wall-clock s between checkpoints (0 = none on wall time)
 };
 
 // A water-depth gauge: a vertical line at a horizontal position.

@@ -835,6 +835,8 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
     c.output.force_interval = os->real("force_interval", 0.001, 0, 1e6);
     c.output.probe_interval = os->real("probe_interval", 0.005, 0, 1e6);
     c.output.force_lowpass_hz = os->real("force_lowpass_hz", 0, 0, 1e9);
+    c.output.checkpoint_interval = os->real("checkpoint_interval", 0, 0, 1e6);
+    c.output.checkpoint_wall = os->real("checkpoint_wall", 600, 0, 1e9);
     read_water_level_output(*os, c);
     os->finish();
   } else {
@@ -1067,8 +1069,10 @@ std::string resolved_case_toml(const CaseConfig& c) {
     s += fmt::format("{}{}", k ? ", " : "", c.output.profile_times[k]);
   s += fmt::format("]  # s\nprofile_spacing = {}  # m\n", c.output.profile_spacing);
   if (dim == 3) s += fmt::format("profile_y = {}  # m\n", c.output.profile_y);
-  s += fmt::format("force_interval = {}  # s\nprobe_interval = {}  # s\nforce_lowpass_hz = {}  # Hz, plots only\n\n",
+  s += fmt::format("force_interval = {}  # s\nprobe_interval = {}  # s\nforce_lowpass_hz = {}  # Hz, plots only\n",
                    c.output.force_interval, c.output.probe_interval, c.output.force_lowpass_hz);
+  s += fmt::format("checkpoint_interval = {}  # s\ncheckpoint_wall = {}  # s of wall clock\n\n",
+                   c.output.checkpoint_interval, c.output.checkpoint_wall);
   for (const auto& p : c.probes)
     s += fmt::format("[[probe]]\nname = \"{}\"\nat = {}  # m\n\n", p.name, vec_str(p.at, dim));
   for (const auto& g : c.gauges) {

@@ -29,6 +29,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cstdint>
 #include <variant>
 
 #include "damsph/core/particles.hpp"
@@ -58,6 +59,9 @@ class PredictorCorrector {
   static constexpr bool fresh_rates = true, keeps_history = false;
   static constexpr int evaluations_per_step = 2;
   explicit PredictorCorrector(Real rho_floor) : rho_floor_(rho_floor) {}
+  // Step-to-step memory beyond the particle fields (checkpoints): none.
+  std::int64_t memory() const { return 0; }
+  void restore(std::int64_t) {}
 
   template <int Dim, class Rates>
   void step(Particles<Dim>& P, Real dt, Rates&& rates) {
@@ -99,6 +103,8 @@ class Symplectic {
   static constexpr bool fresh_rates = false, keeps_history = false;
   static constexpr int evaluations_per_step = 1;
   explicit Symplectic(Real rho_floor) : rho_floor_(rho_floor) {}
+  std::int64_t memory() const { return 0; }
+  void restore(std::int64_t) {}
 
   template <int Dim, class Rates>
   void step(Particles<Dim>& P, Real dt, Rates&& rates) {
@@ -136,6 +142,8 @@ class Verlet {
   static constexpr bool fresh_rates = true, keeps_history = true;
   static constexpr int evaluations_per_step = 1;
   Verlet(Real rho_floor, int euler_every) : rho_floor_(rho_floor), euler_every_(std::max(1, euler_every)) {}
+  std::int64_t memory() const { return count_; }  // steps taken: where the Euler steps fall
+  void restore(std::int64_t m) { count_ = m; }
 
   template <int Dim, class Rates>
   void step(Particles<Dim>& P, Real dt, Rates&&) {
@@ -169,6 +177,8 @@ class Beeman {
   static constexpr bool fresh_rates = false, keeps_history = true;
   static constexpr int evaluations_per_step = 1;
   explicit Beeman(Real rho_floor) : rho_floor_(rho_floor) {}
+  std::int64_t memory() const { return started_ ? 1 : 0; }
+  void restore(std::int64_t m) { started_ = m != 0; }
 
   // Needs F^{n-1} and F^n beside the rates: Particles::enable_history().
   template <int Dim, class Rates>

@@ -11,15 +11,21 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <atomic>
+#include <csignal>
+#include <ctime>
 #include <memory>
+#include <optional>
 
 #ifdef _OPENMP
 #include <omp.h>
 #endif
 
+#include "damsph/io/checkpoint_file.hpp"
 #include "damsph/io/files.hpp"
 #include "damsph/io/vtu.hpp"
-#include "damsph/output/water_level.hpp"
+#include "damsph/output/schedule.hpp"
+#include "damsph/output/writers.hpp"
 #include "damsph/solver/simulation.hpp"
 
 #ifndef DAMSPH_VERSION
@@ -36,6 +42,15 @@ namespace fs = std::filesystem;
 
 // Writes the JSON number for finite values, null otherwise.
 std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
+
+std::string utc_now() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
 
 std::string summary_json(const CaseConfig& c, const RunSummary& s) {
   const double ps = s.wall_seconds > 0 ? static_cast<double>(s.steps) * static_cast<double>(s.fluid_particles + s.boundary_particles) / s.wall_seconds : 0;
@@ -59,6 +74,8 @@ std::string summary_json(const CaseConfig& c, const RunSummary& s) {
   j += fmt::format("  \"relative_mass_change\": {},\n", json_number(s.relative_mass_change));
   j += fmt::format("  \"outflow_particles\": {},\n", s.outflow);
   j += fmt::format("  \"leaked_particles\": {},\n", s.leaked);
+  j += fmt::format("  \"checkpoint\": {},\n", json_string(s.checkpoint));
+  j += fmt::format("  \"heartbeat\": {},\n", json_string(utc_now()));
   j += fmt::format("  \"status\": {},\n", json_string(s.status));
   j += fmt::format("  \"reason\": {}\n", json_string(s.reason));
   return j + "}\n";
@@ -66,233 +83,238 @@ std::string summary_json(const CaseConfig& c, const RunSummary& s) {
 
 void prepare_output_folder(const fs::path& out, bool force);
 
-template <int Dim>
-struct Energies {
-  double kinetic = 0, potential = 0, mass = 0, max_speed = 0;
-  std::size_t fluid = 0, boundary = 0;
+// SIGINT / SIGTERM: the handler only records the signal; the run loop
+// finishes its step, writes a checkpoint and returns "interrupted".
+std::atomic<int> stop_signal{0};
+extern "C" void on_stop_signal(int sig) { stop_signal.store(sig); }
+static_assert(std::atomic<int>::is_always_lock_free);
+
+class StopSignals {
+ public:
+  StopSignals() {
+    stop_signal.store(0);
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
 };
 
-// Serial sums: the order is fixed, so the series is reproducible.
-template <int Dim>
-Energies<Dim> energies(const Simulation<Dim>& sim) {
-  const auto& P = sim.particles();
-  const auto& c = sim.config();
-  const Real floor_z = c.tank.interior.lo[Dim - 1];
-  Energies<Dim> e;
-  for (std::size_t i = 0; i < P.size(); ++i) {
-    if (!P.is_fluid(i)) {
-      ++e.boundary;
-      continue;
-    }
-    ++e.fluid;
-    const Real v2 = dot(P.vel(i), P.vel(i));
-    e.kinetic += 0.5 * P.mass * v2;
-    e.potential += P.mass * c.physics.gravity * (P.x[Dim - 1][i] - floor_z);
-    e.mass += P.mass;
-    e.max_speed = std::max(e.max_speed, std::sqrt(v2));
-  }
-  return e;
+// What a checkpoint holds beside the simulation: the output schedule, the
+// files' lengths and frames, and the figures the summary needs.
+struct RunState {
+  OutputSchedule schedule;
+  StepInfo last{};
+  FluidTotals e0;
+  double wall_before = 0;  // wall seconds of the sessions before this one
+  CsvLengths lengths;
+  std::vector<double> frame_times;
+};
+
+// The resolved case without its end time (and step cap), the only keys a
+// resume may change.
+std::uint64_t case_hash(CaseConfig c) {
+  c.time.end = 0;
+  c.time.max_steps = 0;
+  return text_hash(resolved_case_toml(c));
+}
+
+fs::path checkpoint_dir(const fs::path& out) { return out / "checkpoints"; }
+
+// Checkpoints in step order (oldest first).
+std::vector<fs::path> list_checkpoints(const fs::path& out) {
+  std::vector<fs::path> v;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(checkpoint_dir(out), ec))
+    if (e.path().extension() == ".ckpt") v.push_back(e.path());
+  std::sort(v.begin(), v.end());
+  return v;
 }
 
 template <int Dim>
-RunSummary run_dim(const CaseConfig& c, const RunOptions& opt) {
-  // Output folder: refuse to touch existing results unless asked to.
-  prepare_output_folder(opt.out, opt.force);
-  fs::create_directories(opt.out / "frames");
+fs::path write_checkpoint(const fs::path& out, const CaseConfig& c, const Simulation<Dim>& sim, const RunState& st) {
+  const auto dir = checkpoint_dir(out);
+  fs::create_directories(dir);
+  const auto path = dir / fmt::format("step_{:012d}.ckpt", sim.steps());
+  CheckpointHeader h;
+  h.version = damsph_version();
+  h.dimension = Dim;
+  h.case_hash = case_hash(c);
+  h.time = sim.time();
+  h.step = sim.steps();
+  CheckpointWriter w(path, h);
+  sim.save_state(w);
+  w.pod(st.schedule);
+  w.pod(st.last);
+  w.pod(st.e0);
+  w.pod(st.wall_before);
+  w.pod(st.lengths);
+  w.vec(st.frame_times);
+  w.commit();
+  // Keep the last two: the newest, and one more in case it is unreadable.
+  auto all = list_checkpoints(out);
+  std::error_code ec;
+  for (std::size_t k = 0; k + 2 < all.size(); ++k) fs::remove(all[k], ec);
+  return path;
+}
 
-  auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>((opt.out / "damsph.log").string(), true);
+template <int Dim>
+RunState read_checkpoint(const fs::path& path, Simulation<Dim>& sim) {
+  CheckpointReader r(path);
+  sim.load_state(r);
+  RunState st;
+  st.schedule = r.pod<OutputSchedule>();
+  st.last = r.pod<StepInfo>();
+  st.e0 = r.pod<FluidTotals>();
+  st.wall_before = r.pod<double>();
+  st.lengths = r.pod<CsvLengths>();
+  r.vec(st.frame_times);
+  r.finish();
+  return st;
+}
+
+// Files a killed run wrote after its checkpoint that the resumed run may
+// not write again (it writes the rest anew, with the same names).
+void remove_after_checkpoint(const fs::path& out, const RunState& st) {
+  std::error_code ec;
+  for (std::size_t k = st.frame_times.size();; ++k) {
+    const auto f = out / "frames" / fmt::format("frame_{:05d}.vtu", k);
+    if (!fs::exists(f, ec)) break;
+    fs::remove(f, ec);
+  }
+  for (std::size_t k = st.schedule.next_profile;; ++k) {
+    const auto f = out / "profiles" / fmt::format("profile_{:02d}.csv", k);
+    if (!fs::exists(f, ec)) break;
+    fs::remove(f, ec);
+  }
+}
+
+template <int Dim>
+RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& resume_from) {
+  const bool resuming = !resume_from.empty();
+  // Output folder: refuse to touch existing results unless asked to.
+  if (!resuming) {
+    prepare_output_folder(opt.out, opt.force);
+    fs::create_directories(opt.out / "frames");
+  }
+
+  auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>((opt.out / "damsph.log").string(), !resuming);
   std::vector<spdlog::sink_ptr> sinks{file_sink};
   if (opt.console_log) sinks.push_back(std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
   spdlog::logger log("damsph", sinks.begin(), sinks.end());
   log.set_pattern("[%H:%M:%S] [%l] %v");
   log.flush_on(spdlog::level::info);
 
-  write_file_atomic(opt.out / "case.toml", resolved_case_toml(c));
+  if (!resuming) write_file_atomic(opt.out / "case.toml", resolved_case_toml(c));
   const auto wall0 = std::chrono::steady_clock::now();
   Simulation<Dim> sim(c);
+  RunState st;
+  if (resuming) {
+    st = read_checkpoint(resume_from, sim);
+    remove_after_checkpoint(opt.out, st);
+  } else {
+    st.schedule = OutputSchedule::of(c);
+    st.e0 = fluid_totals(sim);
+  }
+  RunWriters<Dim> writers(c, opt.out, resuming ? &st.lengths : nullptr, st.frame_times);
   RunSummary s;
 #ifdef _OPENMP
   s.threads = omp_get_max_threads();
 #endif
   s.status = "running";
-  const auto e0 = energies(sim);
-  s.fluid_particles = e0.fluid;
-  s.boundary_particles = e0.boundary;
-  log.info("damsph {} case '{}' ({}D): {} fluid + {} boundary particles, dx = {} m, h = {} m, c0 = {:.4g} m/s, "
-           "{} threads",
-           damsph_version(), c.name, Dim, e0.fluid, e0.boundary, c.particles.dx, c.h, c.physics.c0, s.threads);
+  s.fluid_particles = st.e0.fluid;
+  s.boundary_particles = st.e0.boundary;
+  s.simulated_time = sim.time();
+  s.steps = sim.steps();
+  if (resuming) {
+    s.checkpoint = fs::relative(resume_from, opt.out).string();
+    log.info("damsph {} resuming case '{}' from {} (t = {:.6g} s, step {}) to t = {} s, {} threads",
+             damsph_version(), c.name, s.checkpoint, sim.time(), sim.steps(), c.time.end, s.threads);
+  } else {
+    log.info("damsph {} case '{}' ({}D): {} fluid + {} boundary particles, dx = {} m, h = {} m, c0 = {:.4g} m/s, "
+             "{} threads",
+             damsph_version(), c.name, Dim, st.e0.fluid, st.e0.boundary, c.particles.dx, c.h, c.physics.c0, s.threads);
+  }
   write_file_atomic(opt.out / "summary.json", summary_json(c, s));
 
-  std::ofstream series(opt.out / "series.csv");
-  series << "time,dt,kinetic_energy,potential_energy,thermal_energy,total_energy,total_mass,fluid_particles,"
-            "boundary_particles,outflow,leaked,max_speed,dt_limit\n";
-  PvdSeries pvd(opt.out / "frames.pvd");
-  int frame = 0;
-  Real last_frame_time = -1;
-  auto write_frame = [&] {
-    const std::string name = fmt::format("frames/frame_{:05d}.vtu", frame++);
-    sim.refresh_pressure();
-    write_file_atomic(opt.out / name, vtu_document<Dim>(sim.particles(), sim.time()));
-    pvd.add(sim.time(), name);
-    last_frame_time = sim.time();
-  };
-  StepInfo last{};
-  Real last_row_time = -1;
-  auto write_row = [&] {
-    last_row_time = sim.time();
-    const auto e = energies(sim);
-    const double th = sim.thermal_energy();
-    series << fmt::format("{:.9g},{:.6g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{},{},{},{},{:.6g},{}\n", sim.time(),
-                          last.dt, e.kinetic, e.potential, th, e.kinetic + e.potential + th, e.mass, e.fluid,
-                          e.boundary, sim.outflow_count(),
-                          sim.leaked_count(), e.max_speed, last.limit == DtLimit::Force ? "force" : "viscous");
-    series.flush();
-  };
-  // Floating bodies' motion, sampled with the forces.
-  std::ofstream bodies;
-  if (!sim.floating_bodies().empty()) {
-    bodies.open(opt.out / "bodies.csv");
-    bodies << "time,obstacle,x,y,z,vx,vy,vz,wx,wy,wz,angle_deg\n";
-  }
-  auto write_bodies = [&] {
-    for (const auto& B : sim.floating_bodies()) {
-      std::array<double, 3> x{}, v{}, w{};
-      x[0] = B.com[0];
-      x[2] = B.com[Dim - 1];
-      v[0] = B.vel[0];
-      v[2] = B.vel[Dim - 1];
-      double angle = 0;
-      if constexpr (Dim == 3) {
-        x[1] = B.com[1];
-        v[1] = B.vel[1];
-        w = B.omega;
-        angle = std::acos(std::clamp((B.rot[0] + B.rot[4] + B.rot[8] - 1) / 2, -1.0, 1.0));
-      } else {
-        w[1] = B.omega[0];
-        angle = B.angle;
-      }
-      bodies << fmt::format("{:.9g},{},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n",
-                            sim.time(), c.obstacles[B.obstacle].name, x[0], x[1], x[2], v[0], v[1], v[2], w[0], w[1],
-                            w[2], angle * 180 / pi);
+  auto& sch = st.schedule;
+  const Real eps = 1e-12 * c.time.end;
+  // Every output due now; `at_end` adds what the last step did not write.
+  auto write_outputs = [&](bool at_end) {
+    const Real t = sim.time();
+    auto due = [&](const Cadence& k) { return at_end ? k.missing_at_end(t) : k.due(t, eps); };
+    sch.next_profile = writers.profiles(sim, sch.next_profile);
+    if (!c.gauges.empty() && due(sch.gauges)) {
+      writers.gauges(sim);
+      sch.gauges.written(t, eps);
     }
-    if (bodies.is_open()) bodies.flush();
-  };
-  // Forces on the tank and every obstacle; velocity and pressure at probes.
-  std::ofstream forces(opt.out / "forces.csv");
-  forces << "time,obstacle,Fx,Fy,Fz,Mx,My,Mz\n";
-  Real last_force_time = -1;
-  auto write_forces = [&] {
-    last_force_time = sim.time();
-    const auto loads = sim.body_loads();
-    for (std::size_t k = 0; k < loads.size(); ++k) {
-      const auto& L = loads[k];
-      forces << fmt::format("{:.9g},{},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g}\n", sim.time(),
-                            k == 0 ? std::string("tank") : c.obstacles[k - 1].name, L.force[0], L.force[1],
-                            L.force[2], L.moment[0], L.moment[1], L.moment[2]);
+    if (due(sch.series)) {
+      writers.series(sim, st.last);
+      sch.series.written(t, eps);
     }
-    forces.flush();
-    write_bodies();
-  };
-  std::ofstream probes;
-  std::vector<Vec<Dim>> probe_points;
-  for (const auto& pc : c.probes) {
-    Vec<Dim> x;
-    for (int d = 0; d < Dim; ++d) x[d] = pc.at[static_cast<std::size_t>(d)];
-    probe_points.push_back(x);
-  }
-  if (!c.probes.empty()) {
-    probes.open(opt.out / "probes.csv");
-    probes << "time,probe,vx,vy,vz,pressure,fraction,wet\n";
-  }
-  Real last_probe_time = -1;
-  auto write_probes = [&] {
-    last_probe_time = sim.time();
-    if (probe_points.empty()) return;
-    const auto samples = sim.probe(probe_points);
-    for (std::size_t q = 0; q < samples.size(); ++q) {
-      const auto& S = samples[q];
-      // Dry: too little water around the point for an interpolated value.
-      const bool wet = S.fraction >= 0.5;
-      probes << fmt::format("{:.9g},{},{:.6g},{:.6g},{:.6g},{:.8g},{:.4f},{}\n", sim.time(), c.probes[q].name,
-                            S.velocity[0], Dim == 3 ? S.velocity[1] : 0.0, S.velocity[Dim - 1], S.pressure,
-                            S.fraction, wet ? 1 : 0);
+    if (due(sch.forces)) {
+      writers.loads(sim);
+      sch.forces.written(t, eps);
     }
-    probes.flush();
-  };
-  if (c.output.frames) write_frame();
-  write_row();
-  write_forces();
-  write_probes();
-  // Water-level outputs: one snapshot of the fluid per step that needs one.
-  WaterLevel<Dim> level(c);
-  long level_step = -1;
-  auto level_now = [&]() -> const WaterLevel<Dim>& {
-    if (level_step != sim.steps()) level.update(sim.particles());
-    level_step = sim.steps();
-    return level;
-  };
-  std::size_t next_profile = 0;
-  const auto& ptimes = c.output.profile_times;
-  auto write_profiles = [&] {
-    while (next_profile < ptimes.size() && sim.time() >= ptimes[next_profile] - 1e-12) {
-      fs::create_directories(opt.out / "profiles");
-      write_file_atomic(opt.out / "profiles" / fmt::format("profile_{:02d}.csv", next_profile),
-                        profile_csv(level_now(), c, sim.time()));
-      ++next_profile;
+    if (due(sch.probes)) {
+      writers.probes(sim);
+      sch.probes.written(t, eps);
+    }
+    if (c.output.frames && due(sch.frames)) {
+      writers.frame(sim);
+      sch.frames.written(t, eps);
     }
   };
-  std::ofstream gauges;
-  Real next_gauge = 0, last_gauge_time = -1;
-  auto write_gauges = [&](bool final_row) {
-    if (c.gauges.empty() || (!final_row && sim.time() < next_gauge - 1e-12 * c.time.end)) return;
-    if (!gauges.is_open()) {
-      gauges.open(opt.out / "gauges.csv");
-      gauges << gauge_header(c);
-    }
-    gauges << gauge_row(level_now(), c, sim.time());
-    gauges.flush();
-    last_gauge_time = sim.time();
-    while (next_gauge <= sim.time() + 1e-12 * c.time.end)
-      next_gauge += c.output.gauge_interval > 0 ? c.output.gauge_interval : 1e300;
+  auto session_wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); };
+  auto checkpoint = [&] {
+    st.lengths = writers.lengths();
+    st.frame_times = writers.frame_times();
+    const double w = session_wall();
+    st.wall_before += w;  // the figure saved is the total so far
+    const auto path = write_checkpoint(opt.out, c, sim, st);
+    st.wall_before -= w;
+    s.checkpoint = fs::relative(path, opt.out).string();
   };
-  write_profiles();
-  write_gauges(false);
+  if (!resuming) write_outputs(false);
 
+  const StopSignals signals;
   const bool tty = opt.progress && isatty(fileno(stderr));
   auto last_progress = std::chrono::steady_clock::now();
-  const Real eps = 1e-12 * c.time.end;
-  Real next_row = c.output.series_interval;
-  Real next_frame = c.output.frame_interval > 0 ? c.output.frame_interval : c.time.end;
-  // Row cadences; 0 = every step.
-  auto advance = [&](Real& next, Real interval) {
-    if (interval <= 0) return;
-    while (next <= sim.time() + eps) next += interval;
-  };
-  Real next_force = c.output.force_interval, next_probe = c.output.probe_interval;
+  auto last_heartbeat = last_progress, last_checkpoint = last_progress;
   std::optional<Instability> bad;
   while (sim.time() < c.time.end - eps && (c.time.max_steps == 0 || sim.steps() < c.time.max_steps)) {
-    last = sim.step();
+    st.last = sim.step();
     if ((bad = sim.check_health())) break;
-    write_profiles();
-    write_gauges(false);
-    if (sim.time() >= next_row - eps) {
-      write_row();
-      advance(next_row, c.output.series_interval);
-    }
-    if (sim.time() >= next_force - eps) {
-      write_forces();
-      advance(next_force, c.output.force_interval);
-    }
-    if (sim.time() >= next_probe - eps) {
-      write_probes();
-      advance(next_probe, c.output.probe_interval);
-    }
-    if (c.output.frames && sim.time() >= next_frame - eps) {
-      write_frame();
-      if (c.output.frame_interval > 0) advance(next_frame, c.output.frame_interval);
-      else next_frame = 1e300;  // 0: first and last frames only
-    }
+    write_outputs(false);
     const auto now = std::chrono::steady_clock::now();
+    if (stop_signal.load() != 0) break;
+    const bool wall_due =
+        c.output.checkpoint_wall > 0 && std::chrono::duration<double>(now - last_checkpoint).count() >= c.output.checkpoint_wall;
+    if (sch.checkpoints.due(sim.time(), eps) || wall_due) {
+      if (sim.time() < c.time.end - eps) checkpoint();  // the end writes its own
+      sch.checkpoints.written(sim.time(), eps);
+      last_checkpoint = now;
+    }
+    // A live run says so at least every 10 s: status "running" with a
+    // stale heartbeat is a run that died.
+    if (now - last_heartbeat > std::chrono::seconds(10)) {
+      last_heartbeat = now;
+      s.simulated_time = sim.time();
+      s.steps = sim.steps();
+      s.force_evaluations = sim.force_evaluations();
+      s.wall_seconds = st.wall_before + session_wall();
+      write_file_atomic(opt.out / "summary.json", summary_json(c, s));
+    }
     if (tty && now - last_progress > std::chrono::milliseconds(500)) {
       last_progress = now;
       const double wall = std::chrono::duration<double>(now - wall0).count();
@@ -305,33 +327,42 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt) {
   }
   if (tty) std::fprintf(stderr, "\n");
 
-  if (!bad) {
-    if (sim.time() > last_frame_time && c.output.frames) write_frame();
-    if (sim.time() > last_row_time) write_row();
-    if (sim.time() > last_force_time) write_forces();
-    if (sim.time() > last_probe_time) write_probes();
-    if (sim.time() > last_gauge_time) write_gauges(true);
-  }
-  s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const int sig = stop_signal.load();
+  const bool reached_end = !bad && sim.time() >= c.time.end - eps;
+  if (reached_end) write_outputs(true);
   s.steps = sim.steps();
   s.force_evaluations = sim.force_evaluations();
   s.simulated_time = sim.time();
-  const auto e1 = energies(sim);
-  s.relative_mass_change = e0.mass > 0 ? (e1.mass - e0.mass) / e0.mass : 0;
+  const auto e1 = fluid_totals(sim);
+  s.relative_mass_change = st.e0.mass > 0 ? (e1.mass - st.e0.mass) / st.e0.mass : 0;
   s.bytes_per_particle = sim.bytes_per_particle();
   s.outflow = sim.outflow_count();
   s.leaked = sim.leaked_count();
+  // A finished, stopped or interrupted run ends with a checkpoint: it can be
+  // resumed, or extended with `damsph resume DIR --set time.end=T`.
+  if (!bad) checkpoint();
+  s.wall_seconds = st.wall_before + session_wall();
   if (bad) {
     s.status = "unstable";
     s.reason = fmt::format("at t = {:.6g} s, step {}, particle {}: {}", bad->time, bad->step, bad->particle_id,
                            bad->reason);
     log.error("run stopped: {}", s.reason);
-  } else {
+  } else if (reached_end) {
     s.status = "completed";
     log.info("completed {} steps to t = {:.6g} s in {:.2f} s wall ({:.3g} particle-steps/s); outflow {}, leaked {}",
              s.steps, s.simulated_time, s.wall_seconds,
-             s.wall_seconds > 0 ? static_cast<double>(s.steps * static_cast<long>(e0.fluid + e0.boundary)) / s.wall_seconds : 0.0,
+             s.wall_seconds > 0 ? static_cast<double>(s.steps) * static_cast<double>(st.e0.fluid + st.e0.boundary) / s.wall_seconds : 0.0,
              sim.outflow_count(), sim.leaked_count());
+  } else if (sig != 0) {
+    s.status = "interrupted";
+    s.signal = sig;
+    s.reason = fmt::format("signal {} at t = {:.6g} s, step {}; resume with `damsph resume {}`", sig, s.simulated_time,
+                           s.steps, opt.out.string());
+    log.warn("interrupted: {}", s.reason);
+  } else {
+    s.status = "stopped";
+    s.reason = fmt::format("time.max_steps = {} reached at t = {:.6g} s", c.time.max_steps, s.simulated_time);
+    log.info("stopped: {}; checkpoint {}", s.reason, s.checkpoint);
   }
   write_file_atomic(opt.out / "summary.json", summary_json(c, s));
   return s;
@@ -364,7 +395,56 @@ std::size_t write_geometry(const CaseConfig& c, const std::filesystem::path& out
 }
 
 RunSummary run_case(const CaseConfig& c, const RunOptions& opt) {
-  return c.dimension == 2 ? run_dim<2>(c, opt) : run_dim<3>(c, opt);
+  return c.dimension == 2 ? run_dim<2>(c, opt, {}) : run_dim<3>(c, opt, {});
+}
+
+RunSummary resume_run(const std::filesystem::path& dir, const std::vector<std::string>& sets, RunOptions opt) {
+  const auto case_file = dir / "case.toml";
+  if (!fs::is_regular_file(case_file))
+    throw OutputError(fmt::format("'{}' is not a run folder (no case.toml)", dir.string()));
+  for (const auto& spec : sets) {
+    const auto key = spec.substr(0, spec.find('='));
+    if (key != "time.end" && key != "time.max_steps")
+      throw CaseError("--set", 0, key,
+                      "resume changes only time.end (or time.max_steps); the rest of the case is fixed by its checkpoint");
+  }
+  CaseConfig c = read_case(case_file.string(), sets);
+  // The summary names the case file the run started from, not its copy.
+  if (const auto first = summary_field(read_text(dir / "summary.json"), "case_file"); !first.empty()) c.file = first;
+  const auto all = list_checkpoints(dir);
+  if (all.empty())
+    throw OutputError(fmt::format("no checkpoint in '{}' (see output.checkpoint_interval and checkpoint_wall)",
+                                  checkpoint_dir(dir).string()));
+  // The newest checkpoint whose header reads; the older one if it does not.
+  std::optional<CheckpointHeader> h;
+  fs::path chosen;
+  std::string why;
+  for (auto it = all.rbegin(); it != all.rend() && !h; ++it) {
+    try {
+      h = read_checkpoint_header(*it);
+      chosen = *it;
+    } catch (const OutputError& e) {
+      why += std::string(e.what()) + "; ";
+    }
+  }
+  if (!h) throw OutputError("no readable checkpoint: " + why);
+  if (h->version != damsph_version())
+    throw OutputError(fmt::format("checkpoint '{}' was written by damsph {}; this is damsph {} (results would differ)",
+                                  chosen.string(), h->version, damsph_version()));
+  if (h->dimension != c.dimension)
+    throw OutputError(fmt::format("checkpoint '{}' is of a {}D run; '{}' is {}D", chosen.string(), h->dimension,
+                                  case_file.string(), c.dimension));
+  if (h->case_hash != case_hash(c))
+    throw OutputError(fmt::format("'{}' changed since checkpoint '{}' was written (only time.end may change, with "
+                                  "--set time.end=T)",
+                                  case_file.string(), chosen.string()));
+  if (c.time.end < h->time)
+    throw CaseError("--set", 0, "time.end",
+                    fmt::format("{} s is before the checkpoint's time {} s", c.time.end, h->time));
+  if (!sets.empty()) write_file_atomic(case_file, resolved_case_toml(c));
+  opt.out = dir;
+  opt.force = false;
+  return c.dimension == 2 ? run_dim<2>(c, opt, chosen) : run_dim<3>(c, opt, chosen);
 }
 
 }  // namespace damsph

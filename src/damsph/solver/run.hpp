@@ -19,8 +19,12 @@ struct RunOptions {
 };
 
 struct RunSummary {
-  std::string status;  // "completed" or "unstable"
+  // "completed", "unstable", "interrupted" (SIGINT/SIGTERM: `signal`) or
+  // "stopped" (time.max_steps reached before the end time)
+  std::string status;
   std::string reason;  // why it stopped early, empty when completed
+  int signal = 0;
+  std::string checkpoint;  // the last checkpoint written, relative to the run folder
   long steps = 0;
   long force_evaluations = 0;
   double simulated_time = 0;
@@ -40,6 +44,14 @@ class OutputError : public std::runtime_error {
 };
 
 RunSummary run_case(const CaseConfig& c, const RunOptions& opt);
+
+// Continues the run in `dir` from its newest checkpoint to the end time of
+// DIR/case.toml. `sets` may change only time.end (to extend the run) and
+// time.max_steps. Every CSV is cut back to its checkpointed length and
+// appended to; the result is bit-identical to the run never stopping.
+// Refuses (OutputError) a checkpoint of another damsph version or of a
+// case that changed since.
+RunSummary resume_run(const std::filesystem::path& dir, const std::vector<std::string>& sets, RunOptions opt);
 
 // Writes the initial particles without running: OUT/case.toml and
 // OUT/geometry.vtu (fluid, tank and obstacle particles with their body ids).

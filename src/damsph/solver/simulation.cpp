@@ -125,7 +125,8 @@ std::size_t Simulation<Dim>::fluid_count() const {
 template <int Dim>
 double Simulation<Dim>::bytes_per_particle() const {
   const double n = static_cast<double>(std::max<std::size_t>(1, P_->size()));
-  const auto search = cells_.bytes() + (perm_.capacity() + cell_scratch_.capacity()) * sizeof(std::uint32_t);
+  const auto search = cells_.bytes() + (perm_.capacity() + cell_scratch_.capacity()) * sizeof(std::uint32_t) +
+                      (sample_cells_ ? sample_cells_->bytes() : 0);
   return (static_cast<double>(P_->bytes()) + static_cast<double>(search)) / n;
 }
 
@@ -166,18 +167,33 @@ RateLimits Simulation<Dim>::evaluate_rates(bool keep_step_state) {
       kernel_, viscosity_, diffusion_);
 }
 
+// Sampling reads the state only: its own cell index (the store keeps its
+// order), its own kernel-correction and viscosity work space (the solver's
+// stay as the last evaluation left them), and the pressure, which is
+// transient (every evaluation recomputes it before reading it).
+template <int Dim>
+void Simulation<Dim>::index_for_sampling() {
+  if (!sample_cells_) sample_cells_.emplace(lo_of<Dim>(domain_), hi_of<Dim>(domain_), 2 * cfg_.h);
+  PositionsView<Dim> X;
+  for (int d = 0; d < Dim; ++d) X[d] = P_->x[d];
+  sample_cells_->build(X);
+  refresh_pressure();
+}
+
 template <int Dim>
 std::vector<Vec<Dim>> Simulation<Dim>::boundary_forces() {
-  sort_by_cell(true);
-  rates_valid_ = false;
-  refresh_pressure();
+  index_for_sampling();
+  if (!sample_visc_) sample_visc_.emplace(viscosity_);
+  if (kgc_ && !sample_kgc_) sample_kgc_.emplace();
+  const auto& cells = *sample_cells_;
   return std::visit(
       [&](const auto& kernel, auto& visc) {
-        if (kgc_) kgc_->prepare(*P_, cells_, kernel);
+        if (sample_kgc_) sample_kgc_->prepare(*P_, cells, kernel);
         const RepulsiveWall* rep = rate_params_.walls == WallTreatment::Repulsive ? &rate_params_.repulsive : nullptr;
-        return damsph::boundary_forces<Dim>(*P_, cells_, kernel, visc, eos_, kgc_ ? &*kgc_ : nullptr, nullptr, rep);
+        return damsph::boundary_forces<Dim>(*P_, cells, kernel, visc, eos_, sample_kgc_ ? &*sample_kgc_ : nullptr,
+                                            nullptr, rep);
       },
-      kernel_, viscosity_);
+      kernel_, *sample_visc_);
 }
 
 template <int Dim>
@@ -228,9 +244,8 @@ std::vector<BodyLoad> Simulation<Dim>::sum_loads(const std::vector<Vec<Dim>>& f)
 
 template <int Dim>
 std::vector<ProbeSample<Dim>> Simulation<Dim>::probe(const std::vector<Vec<Dim>>& points) {
-  sort_by_cell(true);
-  rates_valid_ = false;
-  refresh_pressure();
+  index_for_sampling();
+  const auto& cells = *sample_cells_;
   const auto& P = *P_;
   PositionsView<Dim> X;
   for (int d = 0; d < Dim; ++d) X[d] = P.x[d];
@@ -240,7 +255,7 @@ std::vector<ProbeSample<Dim>> Simulation<Dim>::probe(const std::vector<Vec<Dim>>
         for (std::size_t q = 0; q < points.size(); ++q) {
           Real sw = 0, sp = 0;
           Vec<Dim> su{};
-          cells_.for_each_near(X, points[q], no_skip, [&](std::size_t j, const Vec<Dim>&, Real r2) {
+          cells.for_each_near(X, points[q], no_skip, [&](std::size_t j, const Vec<Dim>&, Real r2) {
             if (P.kind[j] != static_cast<std::uint8_t>(Kind::Fluid)) return;
             const Real w = P.mass / P.rho[j] * kernel.W(std::sqrt(r2));
             sw += w;
@@ -448,6 +463,74 @@ std::optional<Instability> Simulation<Dim>::check_health() {
                        fmt::format("{} fluid particles crossed closed walls (limit {:.3g} % of {})", leaked_,
                                    100 * cfg_.health.max_lost_fraction, initial_fluid_)};
   return std::nullopt;
+}
+
+template <int Dim>
+void Simulation<Dim>::save_state(CheckpointWriter& w) const {
+  w.pod(time_);
+  w.pod(thermal_energy_);
+  w.pod(last_limits_);
+  w.pod(rates_valid_);
+  w.pod(static_cast<std::int64_t>(steps_));
+  w.pod(static_cast<std::int64_t>(evaluations_));
+  for (auto n : {initial_fluid_, outflow_, leaked_}) w.pod(static_cast<std::uint64_t>(n));
+  w.pod(std::visit([](const auto& i) { return i.memory(); }, integrator_));
+  w.pod(static_cast<std::uint64_t>(floating_.size()));
+  for (std::size_t b = 0; b < floating_.size(); ++b) {
+    w.pod(floating_[b]);
+    w.pod(floating_pose_[b]);
+  }
+  const auto& P = *P_;
+  w.pod(P.mass);
+  w.pod(static_cast<std::uint64_t>(P.size()));
+  w.pod(static_cast<std::uint64_t>(P.registry.fields().size()));
+  for (const auto& f : P.registry.fields()) {
+    w.str(f.name);
+    std::visit(
+        [&](const auto& comps) {
+          w.pod(static_cast<std::uint32_t>(comps.size()));
+          for (const auto* c : comps) w.vec(*c);
+        },
+        f.components);
+  }
+}
+
+template <int Dim>
+void Simulation<Dim>::load_state(CheckpointReader& r) {
+  time_ = r.pod<Real>();
+  thermal_energy_ = r.pod<Real>();
+  last_limits_ = r.pod<RateLimits>();
+  rates_valid_ = r.pod<bool>();
+  steps_ = static_cast<long>(r.pod<std::int64_t>());
+  evaluations_ = static_cast<long>(r.pod<std::int64_t>());
+  initial_fluid_ = static_cast<std::size_t>(r.pod<std::uint64_t>());
+  outflow_ = static_cast<std::size_t>(r.pod<std::uint64_t>());
+  leaked_ = static_cast<std::size_t>(r.pod<std::uint64_t>());
+  const auto memory = r.pod<std::int64_t>();
+  std::visit([&](auto& i) { i.restore(memory); }, integrator_);
+  if (r.pod<std::uint64_t>() != floating_.size()) r.fail("the number of floating bodies differs from the case");
+  for (std::size_t b = 0; b < floating_.size(); ++b) {
+    floating_[b] = r.pod<FloatingBody<Dim>>();
+    floating_pose_[b] = r.pod<BodyPose<Dim>>();
+  }
+  auto& P = *P_;
+  P.mass = r.pod<Real>();
+  const auto n = r.pod<std::uint64_t>();
+  const auto& fields = P.registry.fields();
+  if (r.pod<std::uint64_t>() != fields.size()) r.fail("its particle fields differ from this case's");
+  P.resize(static_cast<std::size_t>(n));
+  for (const auto& f : fields) {
+    if (r.str() != f.name) r.fail("its particle fields differ from this case's (field " + f.name + ")");
+    std::visit(
+        [&](const auto& comps) {
+          if (r.pod<std::uint32_t>() != comps.size()) r.fail("field " + f.name + " has another component count");
+          for (auto* c : comps) {
+            r.vec(*c);
+            if (c->size() != n) r.fail("field " + f.name + " has the wrong length");
+          }
+        },
+        f.components);
+  }
 }
 
 template class Simulation<2>;

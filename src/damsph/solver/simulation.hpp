@@ -11,8 +11,10 @@
 #include "damsph/case/case_config.hpp"
 #include "damsph/core/particles.hpp"
 #include "damsph/integrate/integrators.hpp"
+#include "damsph/io/checkpoint_file.hpp"
 #include "damsph/kernels/kernels.hpp"
 #include "damsph/nsearch/cell_list.hpp"
+#include "damsph/nsearch/index_cells.hpp"
 #include "damsph/physics/density_diffusion.hpp"
 #include "damsph/physics/density_filter.hpp"
 #include "damsph/physics/eos.hpp"
@@ -97,6 +99,9 @@ class Simulation {
   // Brings the pressure field up to date with the densities (for output).
   void refresh_pressure();
 
+  // Sampling (forces, loads, probes) only reads the state: the particle
+  // order, the rates and the solver's work space stay as they are, so output
+  // settings never change the solution.
   // Force of the fluid on every boundary particle (zero for fluid), N (N/m in 2D).
   std::vector<Vec<Dim>> boundary_forces();
   // boundary_forces() summed per body, with moments about each body's
@@ -105,6 +110,12 @@ class Simulation {
   std::vector<BodyLoad> body_loads();
   // Velocity, pressure and fluid fraction at each point.
   std::vector<ProbeSample<Dim>> probe(const std::vector<Vec<Dim>>& points);
+  // The complete state between two steps (every registered field, Transient
+  // rates included since symplectic and Beeman start a step from them;
+  // integrator memory, counters, floating bodies) into or out of a
+  // checkpoint. load_state expects a Simulation built from the same case.
+  void save_state(CheckpointWriter& w) const;
+  void load_state(CheckpointReader& r);
   // The floating obstacles' rigid-body states, in obstacle order.
   const std::vector<FloatingBody<Dim>>& floating_bodies() const { return floating_; }
 
@@ -121,6 +132,11 @@ class Simulation {
   Box domain_;
   CellList<Dim> cells_;
   void sort_by_cell(bool keep_step_state);
+  // Output sampling's own neighbour index and work space (see boundary_forces).
+  std::optional<IndexCells<Dim>> sample_cells_;
+  std::optional<ViscosityOption> sample_visc_;
+  std::optional<KernelCorrection<Dim>> sample_kgc_;
+  void index_for_sampling();
 
   void apply_density_filter();
   // Places moving obstacles at time t (positions and velocities).

@@ -1,0 +1,204 @@
+#include "damsph/output/writers.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <system_error>
+
+#include "damsph/io/files.hpp"
+#include "damsph/solver/run.hpp"
+
+namespace damsph {
+
+namespace fs = std::filesystem;
+
+void CsvFile::create(const fs::path& p, const std::string& header) {
+  path_ = p;
+  f_.open(p, std::ios::binary | std::ios::trunc);
+  if (!f_) throw OutputError(fmt::format("cannot write '{}'", p.string()));
+  length_ = 0;
+  append(header);
+}
+
+void CsvFile::resume(const fs::path& p, std::uint64_t length) {
+  path_ = p;
+  std::error_code ec;
+  const auto size = fs::file_size(p, ec);
+  if (ec || size < length)
+    throw OutputError(fmt::format("'{}' is shorter than its checkpoint says ({} bytes, expected at least {}); "
+                                  "the run folder was changed",
+                                  p.string(), ec ? 0 : size, length));
+  fs::resize_file(p, length, ec);
+  if (ec) throw OutputError(fmt::format("cannot cut '{}' back to its checkpoint: {}", p.string(), ec.message()));
+  f_.open(p, std::ios::binary | std::ios::app);
+  if (!f_) throw OutputError(fmt::format("cannot append to '{}'", p.string()));
+  length_ = length;
+}
+
+void CsvFile::append(const std::string& rows) {
+  f_ << rows;
+  f_.flush();
+  if (!f_) throw OutputError(fmt::format("cannot write '{}' (disk full?)", path_.string()));
+  length_ += rows.size();
+}
+
+template <int Dim>
+FluidTotals fluid_totals(const Simulation<Dim>& sim) {
+  const auto& P = sim.particles();
+  const auto& c = sim.config();
+  const Real floor_z = c.tank.interior.lo[Dim - 1];
+  FluidTotals e;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!P.is_fluid(i)) {
+      ++e.boundary;
+      continue;
+    }
+    ++e.fluid;
+    const Real v2 = dot(P.vel(i), P.vel(i));
+    e.kinetic += 0.5 * P.mass * v2;
+    e.potential += P.mass * c.physics.gravity * (P.x[Dim - 1][i] - floor_z);
+    e.mass += P.mass;
+    e.max_speed = std::max(e.max_speed, std::sqrt(v2));
+  }
+  return e;
+}
+
+template <int Dim>
+RunWriters<Dim>::RunWriters(const CaseConfig& c, const fs::path& out, const CsvLengths* resume,
+                            const std::vector<double>& frame_times)
+    : c_(c), out_(out), pvd_(out / "frames.pvd") {
+  for (const auto& pc : c.probes) {
+    Vec<Dim> x;
+    for (int d = 0; d < Dim; ++d) x[d] = pc.at[static_cast<std::size_t>(d)];
+    probe_points_.push_back(x);
+  }
+  const bool floating = std::any_of(c.obstacles.begin(), c.obstacles.end(), [](const auto& o) { return o.floating; });
+  auto open = [&](CsvFile& f, const char* name, const std::string& header, std::uint64_t length) {
+    if (resume) f.resume(out / name, length);
+    else f.create(out / name, header);
+  };
+  open(series_, "series.csv",
+       "time,dt,kinetic_energy,potential_energy,thermal_energy,total_energy,total_mass,fluid_particles,"
+       "boundary_particles,outflow,leaked,max_speed,dt_limit\n",
+       resume ? resume->series : 0);
+  open(forces_, "forces.csv", "time,obstacle,Fx,Fy,Fz,Mx,My,Mz\n", resume ? resume->forces : 0);
+  if (floating)
+    open(bodies_, "bodies.csv", "time,obstacle,x,y,z,vx,vy,vz,wx,wy,wz,angle_deg\n", resume ? resume->bodies : 0);
+  if (!c.probes.empty())
+    open(probes_, "probes.csv", "time,probe,vx,vy,vz,pressure,fraction,wet\n", resume ? resume->probes : 0);
+  if (!c.gauges.empty()) open(gauges_, "gauges.csv", gauge_header(c), resume ? resume->gauges : 0);
+  // The frame series as checkpointed (frames written after it are written again).
+  for (std::size_t k = 0; k < frame_times.size(); ++k) {
+    pvd_.add(frame_times[k], fmt::format("frames/frame_{:05d}.vtu", k));
+    frame_times_.push_back(frame_times[k]);
+  }
+}
+
+template <int Dim>
+CsvLengths RunWriters<Dim>::lengths() const {
+  return {series_.length(), forces_.length(), bodies_.length(), probes_.length(), gauges_.length()};
+}
+
+template <int Dim>
+void RunWriters<Dim>::series(const Simulation<Dim>& sim, const StepInfo& last) {
+  const auto e = fluid_totals(sim);
+  const double th = sim.thermal_energy();
+  series_.append(fmt::format("{:.9g},{:.6g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{},{},{},{},{:.6g},{}\n",
+                             sim.time(), last.dt, e.kinetic, e.potential, th, e.kinetic + e.potential + th, e.mass,
+                             e.fluid, e.boundary, sim.outflow_count(), sim.leaked_count(), e.max_speed,
+                             last.limit == DtLimit::Force ? "force" : "viscous"));
+}
+
+template <int Dim>
+void RunWriters<Dim>::loads(Simulation<Dim>& sim) {
+  const auto loads = sim.body_loads();
+  std::string rows;
+  for (std::size_t k = 0; k < loads.size(); ++k) {
+    const auto& L = loads[k];
+    rows += fmt::format("{:.9g},{},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g}\n", sim.time(),
+                        k == 0 ? std::string("tank") : c_.obstacles[k - 1].name, L.force[0], L.force[1], L.force[2],
+                        L.moment[0], L.moment[1], L.moment[2]);
+  }
+  forces_.append(rows);
+  if (!bodies_.is_open()) return;
+  rows.clear();
+  for (const auto& B : sim.floating_bodies()) {
+    std::array<double, 3> x{}, v{}, w{};
+    x[0] = B.com[0];
+    x[2] = B.com[Dim - 1];
+    v[0] = B.vel[0];
+    v[2] = B.vel[Dim - 1];
+    double angle = 0;
+    if constexpr (Dim == 3) {
+      x[1] = B.com[1];
+      v[1] = B.vel[1];
+      w = B.omega;
+      angle = std::acos(std::clamp((B.rot[0] + B.rot[4] + B.rot[8] - 1) / 2, -1.0, 1.0));
+    } else {
+      w[1] = B.omega[0];
+      angle = B.angle;
+    }
+    rows += fmt::format("{:.9g},{},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g}\n", sim.time(),
+                        c_.obstacles[B.obstacle].name, x[0], x[1], x[2], v[0], v[1], v[2], w[0], w[1], w[2],
+                        angle * 180 / pi);
+  }
+  bodies_.append(rows);
+}
+
+template <int Dim>
+void RunWriters<Dim>::probes(Simulation<Dim>& sim) {
+  if (probe_points_.empty()) return;
+  const auto samples = sim.probe(probe_points_);
+  std::string rows;
+  for (std::size_t q = 0; q < samples.size(); ++q) {
+    const auto& S = samples[q];
+    // Dry: too little water around the point for an interpolated value.
+    const bool wet = S.fraction >= 0.5;
+    rows += fmt::format("{:.9g},{},{:.6g},{:.6g},{:.6g},{:.8g},{:.4f},{}\n", sim.time(), c_.probes[q].name,
+                        S.velocity[0], Dim == 3 ? S.velocity[1] : 0.0, S.velocity[Dim - 1], S.pressure, S.fraction,
+                        wet ? 1 : 0);
+  }
+  probes_.append(rows);
+}
+
+// One snapshot of the fluid per step that needs one (gauges and profiles share it).
+template <int Dim>
+const WaterLevel<Dim>& RunWriters<Dim>::level(const Simulation<Dim>& sim) {
+  if (!level_) level_.emplace(c_);
+  if (level_step_ != sim.steps()) level_->update(sim.particles());
+  level_step_ = sim.steps();
+  return *level_;
+}
+
+template <int Dim>
+void RunWriters<Dim>::gauges(const Simulation<Dim>& sim) {
+  if (gauges_.is_open()) gauges_.append(gauge_row(level(sim), c_, sim.time()));
+}
+
+template <int Dim>
+std::uint32_t RunWriters<Dim>::profiles(const Simulation<Dim>& sim, std::uint32_t next) {
+  const auto& times = c_.output.profile_times;
+  while (next < times.size() && sim.time() >= times[next] - 1e-12) {
+    fs::create_directories(out_ / "profiles");
+    write_file_atomic(out_ / "profiles" / fmt::format("profile_{:02d}.csv", next), profile_csv(level(sim), c_, sim.time()));
+    ++next;
+  }
+  return next;
+}
+
+template <int Dim>
+void RunWriters<Dim>::frame(Simulation<Dim>& sim) {
+  const std::string name = fmt::format("frames/frame_{:05d}.vtu", frame_times_.size());
+  sim.refresh_pressure();
+  write_file_atomic(out_ / name, vtu_document<Dim>(sim.particles(), sim.time()));
+  pvd_.add(sim.time(), name);
+  frame_times_.push_back(sim.time());
+}
+
+template FluidTotals fluid_totals<2>(const Simulation<2>&);
+template FluidTotals fluid_totals<3>(const Simulation<3>&);
+template class RunWriters<2>;
+template class RunWriters<3>;
+
+}  // namespace damsph

@@ -1,0 +1,85 @@
+// The run's output files, one writer each: series.csv, forces.csv with
+// bodies.csv, probes.csv, gauges.csv, profiles/ and the frames. Writers only
+// read the simulation (see Simulation::boundary_forces). Every CSV is
+// written row by row and flushed; its length in bytes is what a checkpoint
+// records, so a resumed run cuts the file back to it and appends.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "damsph/io/vtu.hpp"
+#include "damsph/output/water_level.hpp"
+#include "damsph/solver/simulation.hpp"
+
+namespace damsph {
+
+class CsvFile {
+ public:
+  // A new file with its header line(s).
+  void create(const std::filesystem::path& p, const std::string& header);
+  // An existing file cut back to `length` bytes, appended to from there.
+  void resume(const std::filesystem::path& p, std::uint64_t length);
+  void append(const std::string& rows);
+  bool is_open() const { return f_.is_open(); }
+  std::uint64_t length() const { return length_; }
+
+ private:
+  std::filesystem::path path_;
+  std::ofstream f_;
+  std::uint64_t length_ = 0;
+};
+
+// Fluid totals for the series and the summary; serial sums in particle
+// order, so reproducible.
+struct FluidTotals {
+  double kinetic = 0, potential = 0, mass = 0, max_speed = 0;
+  std::size_t fluid = 0, boundary = 0;
+};
+template <int Dim>
+FluidTotals fluid_totals(const Simulation<Dim>& sim);
+
+// The CSV files of a run and their checkpointed lengths (0: not written).
+struct CsvLengths {
+  std::uint64_t series = 0, forces = 0, bodies = 0, probes = 0, gauges = 0;
+};
+
+template <int Dim>
+class RunWriters {
+ public:
+  // Fresh files (resume == nullptr) or the files of a run being resumed.
+  RunWriters(const CaseConfig& c, const std::filesystem::path& out, const CsvLengths* resume,
+             const std::vector<double>& frame_times);
+
+  void series(const Simulation<Dim>& sim, const StepInfo& last);
+  void loads(Simulation<Dim>& sim);  // forces.csv, and bodies.csv with floating bodies
+  void probes(Simulation<Dim>& sim);
+  void gauges(const Simulation<Dim>& sim);
+  // Profiles whose time has come; returns the next profile index.
+  std::uint32_t profiles(const Simulation<Dim>& sim, std::uint32_t next);
+  void frame(Simulation<Dim>& sim);
+
+  CsvLengths lengths() const;
+  const std::vector<double>& frame_times() const { return frame_times_; }
+
+ private:
+  const WaterLevel<Dim>& level(const Simulation<Dim>& sim);
+
+  const CaseConfig& c_;
+  std::filesystem::path out_;
+  CsvFile series_, forces_, bodies_, probes_, gauges_;
+  std::vector<Vec<Dim>> probe_points_;
+  PvdSeries pvd_;
+  std::vector<double> frame_times_;
+  std::optional<WaterLevel<Dim>> level_;
+  long level_step_ = -1;
+};
+
+extern template class RunWriters<2>;
+extern template class RunWriters<3>;
+
+}  // namespace damsph
