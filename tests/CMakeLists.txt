@@ -21,7 +21,8 @@ damsph_test(regression_tests regression
   regression/test_still_water.cpp regression/test_determinism.cpp regression/test_cli.cpp
   regression/test_cases.cpp regression/test_numerics.cpp regression/test_moving_gate.cpp
   regression/test_forces.cpp regression/test_study_cases_2d.cpp regression/test_floating.cpp
-  regression/test_sweep.cpp regression/test_sampling.cpp)
+  regression/test_sweep.cpp regression/test_sampling.cpp
+  regression/test_restart.cpp)
 add_dependencies(regression_tests damsph)
 damsph_test(validation_quick_tests validation_quick validation/test_martin_moyce.cpp)
 # Full validation (finer resolutions, on demand: scripts/validate-full.sh).

@@ -1,0 +1,238 @@
+// Checkpoint, restart and interruption through the command line: a run cut
+// short (time.max_steps, SIGKILL, SIGTERM) and resumed gives every CSV,
+// frame, profile and summary figure bit for bit as the run never stopped,
+// for every integrator and wall model, with a moving gate and a floating
+// body; a changed case is refused.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "damsph/io/files.hpp"
+#include "test_util.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+struct Result {
+  int code;
+  std::string output;
+};
+
+std::string read(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// Runs a shell command line; the damsph executable is $D.
+Result sh(const std::string& script) {
+  const auto log = fs::temp_directory_path() / ("damsph_restart_" + std::to_string(std::rand()) + ".txt");
+  const std::string cmd = "D='" + std::string(DAMSPH_EXE) + "'; " + script + " > " + log.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  const auto out = read(log);
+  fs::remove(log);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+// A gate lifting and (with dynamic walls: the others do not carry floating
+// bodies yet) a block floating downstream.
+std::string gate_and_float(const std::string& integrator, const std::string& walls, double end) {
+  const std::string block = walls != "dynamic" ? "" : R"([[obstacle]]
+name = "block"
+shape = "box"
+min = [0.35, 0.04]
+max = [0.41, 0.08]
+floating = true
+density = 500
+)";
+  return R"([case]
+name = "restart"
+dimension = 2
+[tank]
+min = [0.0, 0.0]
+max = [0.6, 0.3]
+[[fluid]]
+min = [0.0, 0.0]
+max = [0.15, 0.15]
+[[fluid]]
+min = [0.17, 0.0]
+max = [0.6, 0.05]
+[[obstacle]]
+name = "gate"
+shape = "box"
+min = [0.15, 0.0]
+max = [0.17, 0.3]
+motion = [[0.0, 0.0, 0.0], [0.005, 0.0, 0.0], [0.105, 0.0, 0.2]]
+)" + block + R"([[probe]]
+name = "p1"
+at = [0.1, 0.02]
+[[gauge]]
+name = "g1"
+x = 0.3
+[particles]
+dx = 0.01
+[boundary]
+model = ")" + walls + R"("
+[time]
+end = )" + std::to_string(end) + R"(
+integrator = ")" + integrator + R"("
+[output]
+frame_interval = 0.01
+series_interval = 0.002
+force_interval = 0.001
+probe_interval = 0.001
+gauge_interval = 0.003
+profile_times = [0.01, 0.03, 0.05]
+)";
+}
+
+// Summary figures but those of the wall clock, the thread count and the checkpoint.
+std::map<std::string, std::string> figures(const fs::path& run) {
+  std::map<std::string, std::string> m;
+  std::istringstream in(read(run / "summary.json"));
+  for (std::string line; std::getline(in, line);) {
+    const auto q = line.find("\": ");
+    if (q == std::string::npos) continue;
+    const auto key = line.substr(line.find('"') + 1, q - line.find('"') - 1);
+    if (key == "wall_seconds" || key.find("per_second") != std::string::npos || key == "heartbeat" ||
+        key == "checkpoint" || key == "threads" || key == "bytes_per_particle")
+      continue;
+    m[key] = line.substr(q + 3);
+  }
+  return m;
+}
+
+// Every output file of `b` equals `a`'s byte for byte (logs, summaries and
+// checkpoints aside), and the same files exist.
+void expect_same_outputs(const fs::path& a, const fs::path& b) {
+  std::size_t n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(a)) {
+    if (!e.is_regular_file()) continue;
+    const auto rel = fs::relative(e.path(), a);
+    const auto name = rel.string();
+    if (name == "damsph.log" || name == "summary.json" || name.rfind("checkpoints", 0) == 0) continue;
+    ASSERT_TRUE(fs::exists(b / rel)) << name << " missing after the restart";
+    EXPECT_TRUE(read(e.path()) == read(b / rel)) << name << " differs after the restart";
+    ++n;
+  }
+  for (const auto& e : fs::recursive_directory_iterator(b)) {
+    const auto rel = fs::relative(e.path(), b);
+    if (e.is_regular_file() && rel.string().rfind("checkpoints", 0) != 0)
+      EXPECT_TRUE(fs::exists(a / rel)) << rel << " only in the restarted run";
+  }
+  EXPECT_GE(n, 12u);  // 7 frames, pvd, 5 CSVs, 3 profiles, case.toml
+  EXPECT_EQ(figures(a), figures(b));
+}
+
+struct Runs {
+  fs::path dir, case_file, full;
+};
+Runs uninterrupted(const std::string& name, const std::string& text) {
+  Runs r;
+  r.dir = damsph::test::temp_dir(name);
+  r.case_file = damsph::test::write_text(r.dir / "case.toml", text);
+  r.full = r.dir / "full";
+  const auto res = sh("$D run " + r.case_file.string() + " --out " + r.full.string() + " --quiet --threads 1");
+  EXPECT_EQ(res.code, 0) << res.output;
+  EXPECT_EQ(damsph::summary_field(read(r.full / "summary.json"), "status"), "completed");
+  return r;
+}
+
+// Stopped at two step counts, resumed each time, then to the end.
+void cut_twice_and_resume(const std::string& integrator, const std::string& walls) {
+  const auto r = uninterrupted("restart_" + integrator + walls, gate_and_float(integrator, walls, 0.06));
+  const auto cut = r.dir / "cut";
+  auto res = sh("$D run " + r.case_file.string() + " --out " + cut.string() + " --quiet --threads 1 --set time.max_steps=37");
+  ASSERT_EQ(res.code, 0) << res.output;
+  EXPECT_EQ(damsph::summary_field(read(cut / "summary.json"), "status"), "stopped");
+  res = sh("$D resume " + cut.string() + " --quiet --threads 1 --set time.max_steps=151");
+  ASSERT_EQ(res.code, 0) << res.output;
+  EXPECT_EQ(damsph::summary_field(read(cut / "summary.json"), "steps"), "151");
+  res = sh("$D resume " + cut.string() + " --quiet --threads 1 --set time.max_steps=0");
+  ASSERT_EQ(res.code, 0) << res.output;
+  EXPECT_EQ(damsph::summary_field(read(cut / "summary.json"), "status"), "completed");
+  expect_same_outputs(r.full, cut);
+}
+}  // namespace
+
+class RestartEveryIntegrator : public ::testing::TestWithParam<std::string> {};
+TEST_P(RestartEveryIntegrator, CutTwiceAndResumedGivesTheSameBits) { cut_twice_and_resume(GetParam(), "dynamic"); }
+INSTANTIATE_TEST_SUITE_P(Restart, RestartEveryIntegrator,
+                         ::testing::Values("predictor_corrector", "symplectic", "verlet", "beeman"));
+
+class RestartEveryWallModel : public ::testing::TestWithParam<std::string> {};
+TEST_P(RestartEveryWallModel, CutTwiceAndResumedGivesTheSameBits) { cut_twice_and_resume("symplectic", GetParam()); }
+INSTANTIATE_TEST_SUITE_P(Restart, RestartEveryWallModel, ::testing::Values("mdbc", "repulsive"));
+
+// A real SIGKILL once a checkpoint is on disk: whatever the run wrote after
+// it (rows, frames) is cut back or written again on resume. The killed run
+// used two threads, the others one.
+TEST(Restart, KilledRunResumedOnAnotherThreadCountGivesTheSameBits) {
+  auto text = gate_and_float("beeman", "dynamic", 0.06);
+  text += "checkpoint_interval = 0.004\n";
+  const auto r = uninterrupted("restart_kill", text);
+  const auto k = r.dir / "killed";
+  auto res = sh("$D run " + r.case_file.string() + " --out " + k.string() +
+                " --quiet --threads 2 --set time.end=100 & p=$!; "
+                "while ! ls " + k.string() + "/checkpoints/*.ckpt >/dev/null 2>&1; do sleep 0.01; done; "
+                "sleep 0.05; kill -KILL $p; wait $p; echo killed $?");
+  ASSERT_NE(res.output.find("killed 137"), std::string::npos) << res.output;
+  EXPECT_EQ(damsph::summary_field(read(k / "summary.json"), "status"), "running");  // a dead run
+  EXPECT_FALSE(damsph::summary_field(read(k / "summary.json"), "heartbeat").empty());
+  // The killed run was extended to 100 s; resuming at the case's end time
+  // brings it back to the uninterrupted run.
+  res = sh("$D resume " + k.string() + " --quiet --threads 1 --set time.end=0.06");
+  ASSERT_EQ(res.code, 0) << res.output;
+  expect_same_outputs(r.full, k);
+}
+
+// SIGTERM: the step finishes, a checkpoint is written, status
+// "interrupted", exit 143; the resumed run gives the same bits.
+TEST(Restart, TerminatedRunCheckpointsAndResumes) {
+  const auto r = uninterrupted("restart_term", gate_and_float("verlet", "dynamic", 0.06));
+  const auto t = r.dir / "term";
+  auto res = sh("$D run " + r.case_file.string() + " --out " + t.string() +
+                " --quiet --threads 1 --set time.end=100 & p=$!; "
+                "while ! test -s " + t.string() + "/forces.csv; do sleep 0.01; done; "
+                "sleep 0.03; kill -TERM $p; wait $p; echo exit $?");
+  ASSERT_NE(res.output.find("exit 143"), std::string::npos) << res.output;
+  const auto summary = read(t / "summary.json");
+  EXPECT_EQ(damsph::summary_field(summary, "status"), "interrupted");
+  EXPECT_FALSE(damsph::summary_field(summary, "checkpoint").empty());
+  res = sh("$D resume " + t.string() + " --quiet --threads 1 --set time.end=0.06");
+  ASSERT_EQ(res.code, 0) << res.output;
+  expect_same_outputs(r.full, t);
+}
+
+TEST(Restart, ChangedCaseOrOtherKeysAreRefusedAndNothingIsWritten) {
+  const auto dir = damsph::test::temp_dir("restart_refuse");
+  const auto cf = damsph::test::write_text(dir / "c.toml", gate_and_float("symplectic", "dynamic", 0.06));
+  const auto run = dir / "run";
+  auto res = sh("$D run " + cf.string() + " --out " + run.string() + " --quiet --threads 1 --set time.max_steps=20");
+  ASSERT_EQ(res.code, 0) << res.output;
+  const auto series = read(run / "series.csv");
+  // Only the end time may change.
+  res = sh("$D resume " + run.string() + " --quiet --set time.cfl=0.1");
+  EXPECT_EQ(res.code, 2) << res.output;
+  EXPECT_NE(res.output.find("time.cfl"), std::string::npos) << res.output;
+  // An edited case.toml no longer matches the checkpoint.
+  auto text = read(run / "case.toml");
+  const auto at = text.find("cfl = ");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, text.find('\n', at) - at, "cfl = 0.1");
+  damsph::test::write_text(run / "case.toml", text);
+  res = sh("$D resume " + run.string() + " --quiet");
+  EXPECT_EQ(res.code, 2) << res.output;
+  EXPECT_NE(res.output.find("changed since checkpoint"), std::string::npos) << res.output;
+  EXPECT_EQ(read(run / "series.csv"), series) << "a refused resume wrote output";
+  // No checkpoint at all.
+  fs::remove_all(run / "checkpoints");
+  res = sh("$D resume " + run.string() + " --quiet");
+  EXPECT_EQ(res.code, 2) << res.output;
+  EXPECT_NE(res.output.find("no checkpoint"), std::string::npos) << res.output;
+}
