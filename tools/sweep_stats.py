@@ -21,9 +21,18 @@ def natural_key(name):
     return [int(p) if p.isdigit() else p for p in re.split(r"(\d+)", name)]
 
 
+def unit_column(fieldnames, name):
+    """The header of quantity `name` with its unit: "Fx" finds "Fx_N" or
+    "Fx_N_per_m" (2D); a bare "Fx" (older run folders) is taken as well."""
+    for f in fieldnames or []:
+        if f == name or f.startswith(name + "_"):
+            return f
+    return None
+
+
 def read_forces(path):
     """{obstacle: {"t": [...], "Fx": [...], "Fy": [...], "Fz": [...]}} from a run's forces.csv
-    (header time,obstacle,Fx,Fy,Fz,Mx,My,Mz; N and N m; one row per body per
+    (header time_s,obstacle,Fx_N,Fy_N,Fz_N,Mx_N_m,...; per metre in 2D; one row per body per
     sample). The first row of every sample is the tank (all its walls, named
     "tank"): it is not an obstacle, so it is left out. Taken by position, not by
     name, so that an obstacle the case happens to call "tank" is kept."""
@@ -32,18 +41,18 @@ def read_forces(path):
     out = {}
     with open(path, newline="") as f:
         rows = csv.DictReader(f)
-        need = {"time", "obstacle", "Fx", "Fy", "Fz"}
-        if rows.fieldnames is None or not need <= set(rows.fieldnames):
-            raise MissingForces(f"{path}: expected the columns time,obstacle,Fx,Fy,Fz,... (got {rows.fieldnames})")
+        col = {k: unit_column(rows.fieldnames, k) for k in ("time", "obstacle", "Fx", "Fy", "Fz")}
+        if None in col.values():
+            raise MissingForces(f"{path}: expected the columns time_s,obstacle,Fx_N,Fy_N,Fz_N,... (got {rows.fieldnames})")
         sample_time = None
         for r in rows:
-            if r["time"] != sample_time:  # a new sample: its first body is the tank
-                sample_time = r["time"]
+            if r[col["time"]] != sample_time:  # a new sample: its first body is the tank
+                sample_time = r[col["time"]]
                 continue
             d = out.setdefault(r["obstacle"], {"t": [], "Fx": [], "Fy": [], "Fz": []})
-            d["t"].append(float(r["time"]))
+            d["t"].append(float(r[col["time"]]))
             for k in ("Fx", "Fy", "Fz"):
-                d[k].append(float(r[k]))
+                d[k].append(float(r[col[k]]))
     if not out:
         raise MissingForces(f"{path}: no obstacle rows (only the tank, or none)")
     return out

@@ -298,6 +298,8 @@ def plot_gauges(runs, title, png, setup=None, ref_name=""):
         path = os.path.join(r["folder"], "gauges.csv")
         if os.path.exists(path):
             cols = read_csv_columns(path)
+            # Headers carry units (time_s, NAME_m); older folders have none.
+            cols = {("time" if k == "time_s" else k[:-2] if k.endswith("_m") else k): v for k, v in cols.items()}
             if cols:
                 series.append((r, cols))
     if not series:

@@ -89,15 +89,24 @@ def experiment_velocity():
     return a[:, 0], a[:, 1]
 
 
+def unit_columns(reader, *names):
+    """Headers of the quantities `names` with their units ("Fx" -> "Fx_N"; a
+    bare "Fx", as older run folders have, is taken as well)."""
+    fields = reader.fieldnames or []
+    return [next((f for f in fields if f == n or f.startswith(n + "_")), n) for n in names]
+
+
 def read_body_force(path, body="column"):
     """(t, Fx, Fy) of one body from forces.csv."""
     t, fx, fy = [], [], []
     with open(path, newline="") as f:
-        for r in csv.DictReader(f):
+        rows = csv.DictReader(f)
+        ct, cx, cy = unit_columns(rows, "time", "Fx", "Fy")
+        for r in rows:
             if r["obstacle"] == body:
-                t.append(float(r["time"]))
-                fx.append(float(r["Fx"]))
-                fy.append(float(r["Fy"]))
+                t.append(float(r[ct]))
+                fx.append(float(r[cx]))
+                fy.append(float(r[cy]))
     return np.array(t), np.array(fx), np.array(fy)
 
 
@@ -185,10 +194,12 @@ def read_probe(path, name="upstream"):
     if not os.path.exists(path):
         return None
     with open(path, newline="") as f:
-        for r in csv.DictReader(f):
+        rows = csv.DictReader(f)
+        ct, cu = unit_columns(rows, "time", "vx")
+        for r in rows:
             if r["probe"] == name:
-                t.append(float(r["time"]))
-                u.append(float(r["vx"]))
+                t.append(float(r[ct]))
+                u.append(float(r[cu]))
                 wet.append(int(r["wet"]))
     return np.array(t), np.array(u), np.array(wet, dtype=bool)
 

@@ -30,7 +30,7 @@ def write_run(out, name, peaks, t_peak=0.3, dt=0.01, spikes=None):
     with open(os.path.join(folder, "summary.json"), "w") as f:
         json.dump({"status": "completed", "wall_seconds": 1.0}, f)
     with open(os.path.join(folder, "forces.csv"), "w") as f:
-        f.write("time,obstacle,Fx,Fy,Fz,Mx,My,Mz\n")
+        f.write("time_s,obstacle,Fx_N,Fy_N,Fz_N,Mx_N_m,My_N_m,Mz_N_m\n")
         for k in range(int(round(0.6 / dt)) + 1):
             t = dt * k
             s = math.sin(math.pi * t / (2 * t_peak)) if t <= 2 * t_peak else 0.0

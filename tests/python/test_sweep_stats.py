@@ -62,7 +62,7 @@ check(math.isnan(st.population_sigma([1.0, None, 2.0])), "a missing value gives 
 with tempfile.TemporaryDirectory() as d:
     path = os.path.join(d, "forces.csv")
     with open(path, "w") as f:
-        f.write("time,obstacle,Fx,Fy,Fz,Mx,My,Mz\n")
+        f.write("time_s,obstacle,Fx_N,Fy_N,Fz_N,Mx_N_m,My_N_m,Mz_N_m\n")
         for k in range(101):
             t = 0.01 * k
             # The tank walls take the largest force: counted as an obstacle they would show.

@@ -182,8 +182,8 @@ std::string profile_csv(const WaterLevel<Dim>& wl, const CaseConfig& c, Real t) 
 }
 
 std::string gauge_header(const CaseConfig& c) {
-  std::string s = "time";
-  for (const auto& g : c.gauges) s += "," + g.name;
+  std::string s = "time_s";
+  for (const auto& g : c.gauges) s += "," + g.name + "_m";  // water depth, m
   return s + "\n";
 }
 

@@ -71,7 +71,7 @@ class WaterLevel {
 // y = output.profile_y).
 template <int Dim>
 std::string profile_csv(const WaterLevel<Dim>& wl, const CaseConfig& c, Real t);
-// gauges.csv: the header "time,NAME,..." and one row of depths (m).
+// gauges.csv: the header "time_s,NAME_m,..." and one row of depths (m).
 std::string gauge_header(const CaseConfig& c);
 template <int Dim>
 std::string gauge_row(const WaterLevel<Dim>& wl, const CaseConfig& c, Real t);

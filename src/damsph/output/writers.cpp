@@ -78,15 +78,25 @@ RunWriters<Dim>::RunWriters(const CaseConfig& c, const fs::path& out, const CsvL
     if (resume) f.resume(out / name, length);
     else f.create(out / name, header);
   };
+  // Units in every header; 2D quantities are per metre of width (a moment
+  // per metre is N m / m = N).
+  const bool two_d = Dim == 2;
+  const std::string J = two_d ? "J_per_m" : "J", F = two_d ? "N_per_m" : "N", M = two_d ? "N" : "N_m";
   open(series_, "series.csv",
-       "time,dt,kinetic_energy,potential_energy,thermal_energy,total_energy,total_mass,fluid_particles,"
-       "boundary_particles,outflow,leaked,max_speed,dt_limit\n",
+       fmt::format("time_s,dt_s,kinetic_energy_{0},potential_energy_{0},thermal_energy_{0},total_energy_{0},"
+                   "total_mass_{1},fluid_particles,boundary_particles,outflow,leaked,max_speed_m_per_s,dt_limit\n",
+                   J, two_d ? "kg_per_m" : "kg"),
        resume ? resume->series : 0);
-  open(forces_, "forces.csv", "time,obstacle,Fx,Fy,Fz,Mx,My,Mz\n", resume ? resume->forces : 0);
+  open(forces_, "forces.csv", fmt::format("time_s,obstacle,Fx_{0},Fy_{0},Fz_{0},Mx_{1},My_{1},Mz_{1}\n", F, M),
+       resume ? resume->forces : 0);
   if (floating)
-    open(bodies_, "bodies.csv", "time,obstacle,x,y,z,vx,vy,vz,wx,wy,wz,angle_deg\n", resume ? resume->bodies : 0);
+    open(bodies_, "bodies.csv",
+         "time_s,obstacle,x_m,y_m,z_m,vx_m_per_s,vy_m_per_s,vz_m_per_s,wx_rad_per_s,wy_rad_per_s,wz_rad_per_s,"
+         "angle_deg\n",
+         resume ? resume->bodies : 0);
   if (!c.probes.empty())
-    open(probes_, "probes.csv", "time,probe,vx,vy,vz,pressure,fraction,wet\n", resume ? resume->probes : 0);
+    open(probes_, "probes.csv", "time_s,probe,vx_m_per_s,vy_m_per_s,vz_m_per_s,p_Pa,fraction,wet\n",
+         resume ? resume->probes : 0);
   if (!c.gauges.empty()) open(gauges_, "gauges.csv", gauge_header(c), resume ? resume->gauges : 0);
   // The frame series as checkpointed (frames written after it are written again).
   for (std::size_t k = 0; k < frame_times.size(); ++k) {
