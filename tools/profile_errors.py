@@ -15,14 +15,21 @@ import numpy as np
 
 
 def read_profile(path):
-    """(t, x, depth) from a damsph profiles/profile_NN.csv file."""
+    """(t, x, depth) from a damsph profiles/profile_NN.csv file: the header
+    time_s,x_m,depth_m,surface_m,bed_m, or that of older run folders, a
+    '# t = T s' line and then x,depth,surface,bed."""
     with open(path) as f:
         first = f.readline()
-        if not first.startswith("# t ="):
-            raise ValueError(f"{path}: expected a '# t = ... s' first line")
-        t = float(first.split("=")[1].split()[0])
+        if first.startswith("# t ="):
+            t = float(first.split("=")[1].split()[0])
+            rows = list(csv.DictReader(f))
+            return t, np.array([float(r["x"]) for r in rows]), np.array([float(r["depth"]) for r in rows])
+        f.seek(0)
         rows = list(csv.DictReader(f))
-    return t, np.array([float(r["x"]) for r in rows]), np.array([float(r["depth"]) for r in rows])
+    if not rows or not {"time_s", "x_m", "depth_m"} <= set(rows[0]):
+        raise ValueError(f"{path}: expected the header time_s,x_m,depth_m,... and at least one row")
+    return (float(rows[0]["time_s"]), np.array([float(r["x_m"]) for r in rows]),
+            np.array([float(r["depth_m"]) for r in rows]))
 
 
 def errors(x_model, h_model, x_ref, h_ref, x_range=None, threshold=0.0):

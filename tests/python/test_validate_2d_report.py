@@ -52,9 +52,9 @@ def make_run(out, name, scale_of_t):
     for k, t in enumerate([0.25, 0.5, 0.75, 1.0]):
         h = refs.ritter(x, t, x0, h0, g) * scale_of_t(t, x)
         with open(os.path.join(d, "profiles", f"profile_{k:02d}.csv"), "w") as f:
-            f.write(f"# t = {t} s\nx,depth,surface,bed\n")
+            f.write("time_s,x_m,depth_m,surface_m,bed_m\n")
             for xi, hi in zip(x, h):
-                f.write(f"{xi},{hi},{hi},0\n")
+                f.write(f"{t},{xi},{hi},{hi},0\n")
 
 
 out = tempfile.mkdtemp(prefix="damsph_report_")

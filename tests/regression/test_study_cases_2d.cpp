@@ -40,7 +40,8 @@ TEST(StudyCases2d, EveryCaseChecksAndRunsATenthOfASecond) {
     EXPECT_EQ(sim.leaked_count(), 0u);
     level.update(sim.particles());
     const std::string csv = profile_csv(level, c, sim.time());
-    EXPECT_EQ(csv.rfind("# t = ", 0), 0u);
+    EXPECT_EQ(csv.rfind("time_s,x_m,depth_m,surface_m,bed_m\n", 0), 0u);
+    EXPECT_EQ(csv.find('#'), std::string::npos) << "no comment lines in a CSV";
     for (const auto& g : c.gauges) {
       const auto w = level.column({g.at[0]});
       EXPECT_GE(w.depth, 0.0) << g.name;

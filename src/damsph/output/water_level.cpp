@@ -174,9 +174,10 @@ std::string profile_csv(const WaterLevel<Dim>& wl, const CaseConfig& c, Real t) 
     if constexpr (Dim == 3) at[1] = c.output.profile_y;
     col[k] = wl.column(at);
   }
-  std::string s = fmt::format("# t = {:.9g} s\nx,depth,surface,bed\n", t);
+  std::string s = "time_s,x_m,depth_m,surface_m,bed_m\n";
+  const std::string time = fmt::format("{:.9g}", t);
   for (std::size_t k = 0; k < n; ++k)
-    s += fmt::format("{:.6g},{:.6g},{:.6g},{:.6g}\n", lo + (static_cast<Real>(k) + 0.5) * ds, col[k].depth,
+    s += fmt::format("{},{:.6g},{:.6g},{:.6g},{:.6g}\n", time, lo + (static_cast<Real>(k) + 0.5) * ds, col[k].depth,
                      col[k].surface, col[k].bed);
   return s;
 }

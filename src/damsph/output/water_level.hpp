@@ -66,7 +66,8 @@ class WaterLevel {
   CellList<Dim> cells_;
 };
 
-// profiles/profile_NN.csv: "# t = T s", then x, depth, surface, bed (m) at
+// profiles/profile_NN.csv: time_s,x_m,depth_m,surface_m,bed_m (the time of
+// the profile on every row), one row per point at
 // x = tank.min + (k + 1/2) output.profile_spacing along the tank (3D: at
 // y = output.profile_y).
 template <int Dim>
