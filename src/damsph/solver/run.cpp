@@ -13,6 +13,7 @@
 #include <fstream>
 #include <atomic>
 #include <csignal>
+#include <deque>
 #include <ctime>
 #include <memory>
 #include <optional>
@@ -199,6 +200,40 @@ void remove_after_checkpoint(const fs::path& out, const RunState& st) {
   }
 }
 
+// The progress line: time, share done, dt, max speed, frames, steps/s and
+// an ETA from the rate of simulated time over the last minute of wall time
+// (the rate changes as the flow develops; the mean since the start lags).
+class ProgressMeter {
+ public:
+  ProgressMeter(double end, double t0, long steps0) : end_(end) { samples_.push_back({0, t0, steps0}); }
+  template <int Dim>
+  std::string line(const Simulation<Dim>& sim, const StepInfo& last, std::size_t frames, double wall) {
+    const double t = sim.time();
+    samples_.emplace_back(wall, t, sim.steps());
+    while (samples_.size() > 2 && wall - samples_.front().wall > 60) samples_.pop_front();
+    const auto& old = samples_.front();
+    const double span = wall - old.wall;
+    const double rate = span > 0 ? (t - old.time) / span : 0;
+    const double steps_rate = span > 0 ? static_cast<double>(sim.steps() - old.steps) / span : 0;
+    double vmax = 0;
+    const auto& P = sim.particles();
+    for (std::size_t i = 0; i < P.size(); ++i)
+      if (P.is_fluid(i)) vmax = std::max(vmax, static_cast<double>(dot(P.vel(i), P.vel(i))));
+    const std::string eta = rate > 0 ? fmt::format("{:.0f} s", (end_ - t) / rate) : std::string("-");
+    return fmt::format("t = {:.4f} / {:.4g} s  {:5.1f} %  dt = {:.3g} s  max speed {:.3g} m/s  {} frames  "
+                       "{:.0f} steps/s  ETA {}",
+                       t, end_, 100 * t / end_, last.dt, std::sqrt(vmax), frames, steps_rate, eta);
+  }
+
+ private:
+  struct Sample {
+    double wall, time;
+    long steps;
+  };
+  double end_;
+  std::deque<Sample> samples_;
+};
+
 template <int Dim>
 RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& resume_from) {
   const bool resuming = !resume_from.empty();
@@ -290,7 +325,14 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
   const StopSignals signals;
   const bool tty = opt.progress && isatty(fileno(stderr));
   auto last_progress = std::chrono::steady_clock::now();
-  auto last_heartbeat = last_progress, last_checkpoint = last_progress;
+  auto last_heartbeat = last_progress, last_checkpoint = last_progress, last_logged = last_progress;
+  // Progress lines go to the log file, and to stderr when that is not a terminal.
+  std::vector<spdlog::sink_ptr> progress_sinks{file_sink};
+  if (opt.progress && opt.console_log && !isatty(fileno(stderr))) progress_sinks.push_back(sinks.back());
+  spdlog::logger progress_log("progress", progress_sinks.begin(), progress_sinks.end());
+  progress_log.set_pattern("[%H:%M:%S] [progress] %v");
+  progress_log.flush_on(spdlog::level::info);
+  ProgressMeter progress(c.time.end, sim.time(), sim.steps());
   std::optional<Instability> bad;
   while (sim.time() < c.time.end - eps && (c.time.max_steps == 0 || sim.steps() < c.time.max_steps)) {
     st.last = sim.step();
@@ -315,14 +357,21 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
       s.wall_seconds = st.wall_before + session_wall();
       write_file_atomic(opt.out / "summary.json", summary_json(c, s));
     }
-    if (tty && now - last_progress > std::chrono::milliseconds(500)) {
-      last_progress = now;
-      const double wall = std::chrono::duration<double>(now - wall0).count();
-      const double frac = sim.time() / c.time.end;
-      const double eta = frac > 0 ? wall * (1 - frac) / frac : 0;
-      std::fprintf(stderr, "\r  t = %.4f / %.4g s  %5.1f %%  %8.0f steps/s  ETA %6.0f s   ", sim.time(), c.time.end,
-                   100 * frac, static_cast<double>(sim.steps()) / wall, eta);
-      std::fflush(stderr);
+    // Progress: live on a terminal, and a line every 30 s in damsph.log
+    // (and on stderr when it is not a terminal).
+    const bool live = tty && now - last_progress > std::chrono::seconds(1);
+    const bool logged = now - last_logged > std::chrono::seconds(30);
+    if (live || logged) {
+      const auto line = progress.line(sim, st.last, writers.frame_times().size(), session_wall());
+      if (live) {
+        last_progress = now;
+        std::fprintf(stderr, "\r  %s   ", line.c_str());
+        std::fflush(stderr);
+      }
+      if (logged) {
+        last_logged = now;
+        progress_log.info("{}", line);
+      }
     }
   }
   if (tty) std::fprintf(stderr, "\n");
