@@ -329,8 +329,9 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
   // Progress lines go to the log file, and to stderr when that is not a terminal.
   std::vector<spdlog::sink_ptr> progress_sinks{file_sink};
   if (opt.progress && opt.console_log && !isatty(fileno(stderr))) progress_sinks.push_back(sinks.back());
+  // (Sinks shared with `log` keep its pattern: a logger's set_pattern would
+  // reformat every logger on them.)
   spdlog::logger progress_log("progress", progress_sinks.begin(), progress_sinks.end());
-  progress_log.set_pattern("[%H:%M:%S] [progress] %v");
   progress_log.flush_on(spdlog::level::info);
   ProgressMeter progress(c.time.end, sim.time(), sim.steps());
   std::optional<Instability> bad;
@@ -370,7 +371,7 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
       }
       if (logged) {
         last_logged = now;
-        progress_log.info("{}", line);
+        progress_log.info("progress: {}", line);
       }
     }
   }
