@@ -236,3 +236,42 @@ TEST(Restart, ChangedCaseOrOtherKeysAreRefusedAndNothingIsWritten) {
   EXPECT_EQ(res.code, 2) << res.output;
   EXPECT_NE(res.output.find("no checkpoint"), std::string::npos) << res.output;
 }
+
+// Output settings never change the solution: three runs with different
+// force, probe, series, gauge and frame intervals (one without frames) take
+// the same steps and force evaluations and end in the same state.
+class OutputSettings : public ::testing::TestWithParam<std::string> {};
+TEST_P(OutputSettings, GiveTheSameSolution) {
+  const auto dir = damsph::test::temp_dir("output_settings");
+  const auto cf = damsph::test::write_text(dir / "c.toml", gate_and_float(GetParam(), "dynamic", 0.05));
+  auto run = [&](const std::string& name, const std::string& sets) {
+    const auto res = sh("$D run " + cf.string() + " --out " + (dir / name).string() + " --quiet --threads 1 " + sets);
+    EXPECT_EQ(res.code, 0) << res.output;
+    return dir / name;
+  };
+  const auto a = run("a", "");
+  const auto b = run("b", "--set output.force_interval=0 --set output.probe_interval=0.0037 --set output.series_interval=0 "
+                          "--set output.frame_interval=0.025 --set output.gauge_interval=0");
+  const auto c = run("c", "--set output.frames=false --set output.force_interval=0.01 --set output.probe_interval=0.02");
+  for (const auto& key : {"steps", "force_evaluations", "simulated_time", "relative_mass_change"}) {
+    EXPECT_EQ(damsph::summary_field(read(a / "summary.json"), key), damsph::summary_field(read(b / "summary.json"), key))
+        << key;
+    EXPECT_EQ(damsph::summary_field(read(a / "summary.json"), key), damsph::summary_field(read(c / "summary.json"), key))
+        << key;
+  }
+  // The final frame (a: frame 5 at 0.05 s; b: frame 2 at 0.05 s) bit for bit.
+  EXPECT_TRUE(read(a / "frames/frame_00005.vtu") == read(b / "frames/frame_00002.vtu")) << "final frames differ";
+  EXPECT_FALSE(fs::exists(c / "frames/frame_00000.vtu"));
+  // The last series row (written at the end time by each run).
+  auto last_row = [](const fs::path& run) {
+    auto text = read(run / "series.csv");
+    text.pop_back();
+    return text.substr(text.rfind('\n') + 1);
+  };
+  const auto ra = last_row(a), rb = last_row(b), rc = last_row(c);
+  EXPECT_EQ(ra, rb);
+  EXPECT_EQ(ra, rc);
+  EXPECT_EQ(ra.rfind("0.05,", 0), 0u) << ra;
+}
+INSTANTIATE_TEST_SUITE_P(EveryIntegrator, OutputSettings,
+                         ::testing::Values("predictor_corrector", "symplectic", "verlet", "beeman"));
