@@ -237,6 +237,9 @@ class ProgressMeter {
 template <int Dim>
 RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& resume_from) {
   const bool resuming = !resume_from.empty();
+  // From here on SIGINT/SIGTERM only set the flag; the loop checks it after
+  // its first step at the latest.
+  const StopSignals signals;
   // Output folder: refuse to touch existing results unless asked to.
   if (!resuming) {
     prepare_output_folder(opt.out, opt.force);
@@ -322,7 +325,6 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
   };
   if (!resuming) write_outputs(false);
 
-  const StopSignals signals;
   const bool tty = opt.progress && isatty(fileno(stderr));
   auto last_progress = std::chrono::steady_clock::now();
   auto last_heartbeat = last_progress, last_checkpoint = last_progress, last_logged = last_progress;
