@@ -66,12 +66,13 @@ class WaterLevel {
   CellList<Dim> cells_;
 };
 
-// profiles/profile_NN.csv: "# t = T s", then x, depth, surface, bed (m) at
+// profiles/profile_NN.csv: time_s,x_m,depth_m,surface_m,bed_m (the time of
+// the profile on every row), one row per point at
 // x = tank.min + (k + 1/2) output.profile_spacing along the tank (3D: at
 // y = output.profile_y).
 template <int Dim>
 std::string profile_csv(const WaterLevel<Dim>& wl, const CaseConfig& c, Real t);
-// gauges.csv: the header "time,NAME,..." and one row of depths (m).
+// gauges.csv: the header "time_s,NAME_m,..." and one row of depths (m).
 std::string gauge_header(const CaseConfig& c);
 template <int Dim>
 std::string gauge_row(const WaterLevel<Dim>& wl, const CaseConfig& c, Real t);
