@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# Side-by-side throughput of two damsph binaries on the cases in bench/cases/.
+#
+#   bench/compare.sh OLD_BINARY [NEW_BINARY]
+#
+# NEW_BINARY defaults to build/apps/damsph. Each case runs with 1 and 2
+# threads, REPEATS times (default 3), old and new alternating, so both see the
+# same machine load. Printed per case: particles, best force-evals/s of each
+# binary with 1 / 2 threads, peak RSS in bytes per particle (new binary,
+# 2 threads, over the whole run including frame writes, less the RSS of
+# `damsph --help`: the executable and its libraries), the new binary's
+# 1 -> 2 thread speed-up, and new/old as the median of the alternating pairs.
+# CASES (space separated names from bench/cases/) picks a subset.
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+old="${1:?usage: bench/compare.sh OLD_BINARY [NEW_BINARY]}"
+new="${2:-$here/../build/apps/damsph}"
+repeats="${REPEATS:-3}"
+cases="${CASES:-val2d_21k val2d_130k dambreak3d}"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+
+# One run: prints "force_evals_per_s particles peak_rss_kib".
+run_one() {
+  local bin="$1" case_file="$2" threads="$3" out="$work/run"
+  rm -rf "$out"
+  OMP_NUM_THREADS="$threads" /usr/bin/time -f '%M' -o "$work/rss" "$bin" run "$case_file" --out "$out" --threads "$threads" \
+    --quiet >/dev/null 2>"$work/err" || { cat "$work/err" >&2; return 1; }
+  python3 - "$out/summary.json" "$work/rss" <<'EOF'
+import json, sys
+s = json.load(open(sys.argv[1]))
+rss = open(sys.argv[2]).read().split()[-1]
+print(s["particle_force_evaluations_per_second"], s["fluid_particles"] + s["boundary_particles"], rss)
+EOF
+}
+
+base_kib=$(/usr/bin/time -f '%M' -o "$work/rss" "$new" --help >/dev/null 2>&1; tail -n1 "$work/rss")
+printf '%-11s %9s %21s %21s %9s %7s %13s\n' case particles "old M evals/s 1/2thr" "new M evals/s 1/2thr" "new B/pt" "new 1->2" "new/old 1/2"
+for name in $cases; do
+  case_file="$here/cases/$name.toml"
+  rows="$work/$name.rows"
+  : >"$rows"
+  for ((r = 0; r < repeats; ++r)); do
+    for t in 1 2; do
+      o=$(run_one "$old" "$case_file" "$t")
+      n=$(run_one "$new" "$case_file" "$t")
+      echo "$t $o $n" >>"$rows"
+    done
+  done
+  python3 - "$rows" "$name" "$base_kib" <<'EOF'
+import statistics, sys
+rows = [l.split() for l in open(sys.argv[1])]
+best = lambda t, k: max(float(r[k]) for r in rows if r[0] == t)
+ratio = lambda t: statistics.median(float(r[4]) / float(r[1]) for r in rows if r[0] == t)
+parts = int(rows[0][2])
+rss = (max(int(r[6]) for r in rows if r[0] == "2") - int(sys.argv[3])) * 1024 / parts
+print(f"{sys.argv[2]:<11} {parts:>9} {best('1',1)/1e6:>10.3f} / {best('2',1)/1e6:<8.3f} "
+      f"{best('1',4)/1e6:>10.3f} / {best('2',4)/1e6:<8.3f} {rss:>9.0f} {best('2',4)/best('1',4):>7.2f} "
+      f"{ratio('1'):>6.2f} / {ratio('2'):<5.2f}")
+EOF
+done
