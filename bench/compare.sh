@@ -3,7 +3,7 @@
 #
 #   bench/compare.sh OLD_BINARY [NEW_BINARY]
 #
-# NEW_BINARY defaults to build/apps/damsph. Each case runs with 1 and 2
+# NEW_BINARY defaults to build/damsph. Each case runs with 1 and 2
 # threads, REPEATS times (default 3), old and new alternating, so both see the
 # same machine load. Printed per case: particles, best force-evals/s of each
 # binary with 1 / 2 threads, peak RSS in bytes per particle (new binary,
@@ -15,7 +15,7 @@ set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 old="${1:?usage: bench/compare.sh OLD_BINARY [NEW_BINARY]}"
-new="${2:-$here/../build/apps/damsph}"
+new="${2:-$here/../build/damsph}"
 repeats="${REPEATS:-3}"
 cases="${CASES:-val2d_21k val2d_130k dambreak3d}"
 work="$(mktemp -d)"
