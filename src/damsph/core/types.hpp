@@ -7,6 +7,10 @@
 #include <cstddef>
 #include <cstdint>
 
+// Per-pair callbacks of the neighbour loops: left to its heuristics the
+// compiler emits a call per pair for the larger ones, the hot spot of a run.
+#define DAMSPH_INLINE __attribute__((always_inline))
+
 namespace damsph {
 
 // One precision for the whole code. Double keeps density round-off far below

@@ -94,7 +94,7 @@ class CellList {
     const Real r2max = radius_ * radius_;
     const std::int64_t x_lo = std::max<std::int64_t>(ci[0] - 1, 0);
     const std::int64_t x_hi = std::min<std::int64_t>(ci[0] + 1, n_[0] - 1);
-    auto row = [&](std::int64_t row_offset) {
+    auto row = [&](std::int64_t row_offset) DAMSPH_INLINE {
       const auto b = cell_start_[static_cast<std::size_t>(row_offset + x_lo)];
       const auto e = cell_start_[static_cast<std::size_t>(row_offset + x_hi + 1)];
       for (std::uint32_t j = b; j < e; ++j) {

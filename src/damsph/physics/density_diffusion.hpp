@@ -10,8 +10,15 @@
 //   rho^H_b - rho^H_a = rho0 ((1 + rho0 g (z_a - z_b) / B)^(1/gamma) - 1),
 // so that still water is not driven away from hydrostatic equilibrium.
 // delta (-) = 0.1 by default; h (m), c0 (m/s).
+// The hydrostatic difference is evaluated as its binomial series in
+// x = rho0 g (z_a - z_b) / B (|x| <= k 2h, about 1e-3 for usual c0),
+//   (1 + x)^(1/gamma) - 1 = sum_n C(1/gamma, n) x^n,
+// truncated where the next term is below 1e-17 of the first, instead of a
+// pow() per pair; where the series would need more than max_terms terms
+// (very low c0 or large h), pow() is kept.
 #pragma once
 
+#include <array>
 #include <cmath>
 
 #include "damsph/physics/pair.hpp"
@@ -47,19 +54,49 @@ class Fourtakas {
  public:
   static constexpr const char* name = "fourtakas";
   static constexpr bool active = true;
+  static constexpr int max_terms = 12;
+
   Fourtakas(Real delta, Real h, Real c0, Real rho0, Real gravity, Real tait_b, Real gamma)
       : coef_(2 * delta * h * c0), eta2_(0.01 * h * h), rho0_(rho0), k_(rho0 * gravity / tait_b),
-        inv_gamma_(1 / gamma) {}
+        inv_gamma_(1 / gamma) {
+    // Pairs are closer than the kernel support 2h, so |x| < k 2h.
+    const Real x_max = std::abs(k_) * 2 * h;
+    Real c = 1, first = 0;
+    for (int n = 1; n <= max_terms + 1; ++n) {
+      c *= (inv_gamma_ - (n - 1)) / n;  // C(1/gamma, n)
+      if (n == 1) first = std::abs(c) * x_max;
+      if (n > max_terms) break;
+      series_[static_cast<std::size_t>(n - 1)] = c;
+      const Real next = std::abs(c * (inv_gamma_ - n) / (n + 1)) * std::pow(x_max, n + 1);
+      if (next <= 1e-17 * first) {
+        terms_ = n;
+        break;
+      }
+    }
+  }
+
+  // rho^H_b - rho^H_a for dz = z_a - z_b.
+  Real hydrostatic_difference(Real dz) const {
+    const Real x = k_ * dz;
+    if (terms_ == 0) return rho0_ * (std::pow(1 + x, inv_gamma_) - 1);
+    Real s = series_[static_cast<std::size_t>(terms_ - 1)];
+    for (int n = terms_ - 2; n >= 0; --n) s = series_[static_cast<std::size_t>(n)] + x * s;
+    return rho0_ * (x * s);
+  }
+
+  // Number of series terms in use (0: pow()).
+  int series_terms() const { return terms_; }
 
   template <int Dim>
   Real drho(const PairContext<Dim>& p) const {
-    const Real dz = p.dx[Dim - 1];  // z_a - z_b
-    const Real hydro = rho0_ * (std::pow(1 + k_ * dz, inv_gamma_) - 1);
+    const Real hydro = hydrostatic_difference(p.dx[Dim - 1]);  // z_a - z_b
     return coef_ * (p.rho_b - p.rho_a - hydro) * (-dot(p.dx, p.grad)) / (p.r2 + eta2_) * p.mass_b / p.rho_b;
   }
 
  private:
   Real coef_, eta2_, rho0_, k_, inv_gamma_;
+  std::array<Real, max_terms> series_{};
+  int terms_ = 0;
 };
 
 }  // namespace damsph

@@ -55,6 +55,51 @@ struct RateParams {
 // thread in index order, so block sums (thermal energy) are reproducible.
 inline constexpr std::size_t rate_block = 256;
 
+// The pair evaluator shared by compute_rates() and boundary_forces(), so the
+// rates, the wall loads and the floating bodies come from the same code.
+// Geometry of the pair (a, b) as a sees it: dx = x_a - x_b, r = |dx|, va = v_a.
+template <bool UseKgc, int Dim, class Kernel>
+DAMSPH_INLINE inline PairContext<Dim> pair_geometry(const Particles<Dim>& P, std::size_t a, std::size_t b,
+                                                    const Vec<Dim>& va, const Vec<Dim>& dx, Real r2, Real r,
+                                                    const Kernel& kernel, const KernelCorrection<Dim>* kgc) {
+  PairContext<Dim> c;
+  c.a = a;
+  c.b = b;
+  c.dx = dx;
+  c.r2 = r2;
+  const Real grad_f = kernel.grad_factor(r);
+  c.vdotr = 0;
+  for (int d = 0; d < Dim; ++d) {
+    c.vab[d] = va[d] - P.v[d][b];
+    c.vdotr += c.vab[d] * dx[d];
+    c.grad[d] = grad_f * dx[d];
+  }
+  if constexpr (UseKgc) c.grad = kgc->apply(a, c.grad);
+  return c;
+}
+
+// Densities, sound speeds and mass of the pair (rho_a, c_a of a given).
+template <int Dim>
+DAMSPH_INLINE inline void pair_state(PairContext<Dim>& c, const Particles<Dim>& P, Real rho_a, Real c_a,
+                                     const TaitEos& eos) {
+  c.rho_a = rho_a;
+  c.rho_b = P.rho[c.b];
+  c.c_a = c_a;
+  c.c_b = eos.sound_speed(c.rho_b);
+  c.mass_b = P.mass;
+}
+
+// Momentum pair term: dv_a/dt from b, pressure (pa = P_a/rho_a^2, pb =
+// P_b/rho_b^2) and viscosity. Fluid-fluid and fluid-wall pairs alike.
+template <int Dim, class Viscosity>
+DAMSPH_INLINE inline Vec<Dim> momentum_pair(const PairContext<Dim>& c, Real pa, Real pb, const Viscosity& visc) {
+  Vec<Dim> da;
+  const Real s = -c.mass_b * (pa + pb);
+  for (int d = 0; d < Dim; ++d) da[d] = s * c.grad[d];
+  visc.accumulate(c, da);
+  return da;
+}
+
 // Thermal energy (Monaghan 1992): de_a/dt = 1/2 sum_b m_b (P_a/rho_a^2 +
 // P_b/rho_b^2 + Pi_ab) v_ab . grad_a W_ab, which for any pair force is
 // -1/2 dv_a^(b) . v_ab; pairs with a (static) wall particle count in full,
@@ -110,42 +155,23 @@ RateLimits compute_rates_impl(Particles<Dim>& P, const Neighbors& nb, const Kern
         continue;
       }
 
-      nb.for_each_neighbor(X, i, [&](std::size_t j, const Vec<Dim>& dx, Real r2) {
+      nb.for_each_neighbor(X, i, [&](std::size_t j, const Vec<Dim>& dx, Real r2) DAMSPH_INLINE {
         const bool fluid_b = P.kind[j] == fluid;
         if (!fluid_a && !fluid_b) return;  // static walls exchange nothing
         if (repulsive && !fluid_b) {
           acc += prm.repulsive.accel<Dim>(P, j, dx, va - P.vel(j), P.x[vertical_axis<Dim>][i]);
           return;
         }
-        PairContext<Dim> c;
-        c.a = i;
-        c.b = j;
-        c.dx = dx;
-        c.r2 = r2;
         const Real r = std::sqrt(r2);
-        const Real grad_f = kernel.grad_factor(r);
-        c.vdotr = 0;
-        for (int d = 0; d < Dim; ++d) {
-          c.vab[d] = va[d] - P.v[d][j];
-          c.vdotr += c.vab[d] * dx[d];
-          c.grad[d] = grad_f * dx[d];
-        }
-        if constexpr (UseKgc) c.grad = kgc->apply(i, c.grad);
+        PairContext<Dim> c = pair_geometry<UseKgc>(P, i, j, va, dx, r2, r, kernel, kgc);
         drho += m * dot(c.vab, c.grad);
         if (!fluid_a) return;
 
-        const Real rho_b = P.rho[j];
-        c.rho_a = rho_a;
-        c.rho_b = rho_b;
-        c.c_a = c_a;
-        c.c_b = eos.sound_speed(rho_b);
-        c.mass_b = m;
+        pair_state(c, P, rho_a, c_a, eos);
         if constexpr (Diffusion::active)
           if (fluid_b) drho += diffusion.drho(c);
-        Vec<Dim> da;
-        const Real s = -m * (pa + P.p[j] / (rho_b * rho_b));
-        for (int d = 0; d < Dim; ++d) da[d] = s * c.grad[d];
-        visc.accumulate(c, da);
+        const Real rho_b = c.rho_b;
+        const Vec<Dim> da = momentum_pair(c, pa, P.p[j] / (rho_b * rho_b), visc);
         acc += da;
         de -= (fluid_b ? 0.5 : 1.0) * dot(da, c.vab);
         visc_max = std::max(visc_max, std::abs(h * c.vdotr / (r2 + eta2)));
@@ -193,10 +219,50 @@ RateLimits compute_rates(Particles<Dim>& P, const Neighbors& nb, const Kernel& k
 
 namespace damsph {
 
+namespace detail {
+template <bool UseKgc, int Dim, class Kernel, class Viscosity, class Neighbors>
+std::vector<Vec<Dim>> boundary_forces_impl(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel,
+                                           const Viscosity& visc, const TaitEos& eos,
+                                           const KernelCorrection<Dim>* kgc, const std::vector<std::uint8_t>* bodies,
+                                           const RepulsiveWall* repulsive) {
+  const std::size_t n = P.size();
+  const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) P.p[i] = eos.pressure(P.rho[i]);
+  std::vector<Vec<Dim>> force(n);
+  PositionsView<Dim> X;
+  for (int d = 0; d < Dim; ++d) X[d] = P.x[d];
+  const Real m = P.mass;
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < n; ++b) {
+    if (P.kind[b] == fluid || (bodies && !(*bodies)[P.body[b]])) continue;
+    const Real rho_b = P.rho[b];
+    const Real pb = P.p[b] / (rho_b * rho_b);
+    Vec<Dim> f{};
+    nb.for_each_neighbor(X, b, [&](std::size_t a, const Vec<Dim>& dx_ba, Real r2) DAMSPH_INLINE {
+      if (P.kind[a] != fluid) return;
+      const Vec<Dim> dx = dx_ba * Real(-1);  // the pair as the fluid particle a sees it
+      const Vec<Dim> va = P.vel(a);
+      if (repulsive) {  // the reaction to the repulsive acceleration of a
+        f -= repulsive->accel<Dim>(P, b, dx, va - P.vel(b), P.x[vertical_axis<Dim>][a]) * m;
+        return;
+      }
+      PairContext<Dim> c = pair_geometry<UseKgc>(P, a, b, va, dx, r2, std::sqrt(r2), kernel, kgc);
+      const Real rho_a = P.rho[a];
+      pair_state(c, P, rho_a, eos.sound_speed(rho_a), eos);
+      f -= momentum_pair(c, P.p[a] / (rho_a * rho_a), pb, visc) * m;  // reaction on b
+    });
+    force[b] = f;
+  }
+  return force;
+}
+}  // namespace detail
+
 // Force the fluid exerts on each boundary particle (N, or N/m in 2D), equal
 // and opposite to the pressure and viscous terms the fluid receives from it
 // in compute_rates() (with repulsive walls: -m_a times the repulsive
-// acceleration of each fluid particle a). Fluid particles get zero. Pressures are refreshed from
+// acceleration of each fluid particle a), evaluated by the same pair
+// functions. Fluid particles get zero. Pressures are refreshed from
 // the current densities. Gather over each boundary particle's fluid
 // neighbours, so the result does not depend on the thread count. With
 // `bodies`, only particles b with (*bodies)[P.body[b]] != 0 are summed.
@@ -207,53 +273,8 @@ std::vector<Vec<Dim>> boundary_forces(Particles<Dim>& P, const Neighbors& nb, co
                                       const std::vector<std::uint8_t>* bodies = nullptr,
                                       const RepulsiveWall* repulsive = nullptr) {
   visc.prepare(P, nb, kernel);
-  const std::size_t n = P.size();
-  const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
-  std::vector<Vec<Dim>> force(n);
-  PositionsView<Dim> X;
-  for (int d = 0; d < Dim; ++d) X[d] = P.x[d];
-  const Real m = P.mass;
-#pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < n; ++b) {
-    if (P.kind[b] == fluid || (bodies && !(*bodies)[P.body[b]])) continue;
-    const Real rho_b = P.rho[b];
-    const Real pb = eos.pressure(rho_b) / (rho_b * rho_b);
-    Vec<Dim> f{};
-    nb.for_each_neighbor(X, b, [&](std::size_t a, const Vec<Dim>& dx_ba, Real r2) {
-      if (P.kind[a] != fluid) return;
-      if (repulsive) {  // the reaction to the repulsive acceleration of a
-        f -= repulsive->accel<Dim>(P, b, dx_ba * Real(-1), P.vel(a) - P.vel(b), P.x[vertical_axis<Dim>][a]) * m;
-        return;
-      }
-      // The pair as the fluid particle a sees it (dx = x_a - x_b).
-      PairContext<Dim> c;
-      c.a = a;
-      c.b = b;
-      c.dx = dx_ba * Real(-1);
-      c.r2 = r2;
-      const Real grad_f = kernel.grad_factor(std::sqrt(r2));
-      c.vdotr = 0;
-      for (int d = 0; d < Dim; ++d) {
-        c.vab[d] = P.v[d][a] - P.v[d][b];
-        c.vdotr += c.vab[d] * c.dx[d];
-        c.grad[d] = grad_f * c.dx[d];
-      }
-      if (kgc) c.grad = kgc->apply(a, c.grad);
-      c.rho_a = P.rho[a];
-      c.rho_b = rho_b;
-      c.c_a = eos.sound_speed(c.rho_a);
-      c.c_b = eos.sound_speed(rho_b);
-      c.mass_b = m;
-      Vec<Dim> acc_a{};
-      const Real pa = eos.pressure(c.rho_a) / (c.rho_a * c.rho_a);
-      const Real s = -m * (pa + pb);
-      for (int d = 0; d < Dim; ++d) acc_a[d] = s * c.grad[d];
-      visc.accumulate(c, acc_a);
-      f -= acc_a * m;  // reaction on b
-    });
-    force[b] = f;
-  }
-  return force;
+  if (kgc) return detail::boundary_forces_impl<true>(P, nb, kernel, visc, eos, kgc, bodies, repulsive);
+  return detail::boundary_forces_impl<false>(P, nb, kernel, visc, eos, kgc, bodies, repulsive);
 }
 
 }  // namespace damsph
