@@ -2,92 +2,128 @@
 
 #include <cstring>
 #include <fmt/format.h>
+#include <fstream>
+#include <stdexcept>
 
 #include "damsph/io/files.hpp"
 
 namespace damsph {
 
 namespace {
-struct Appended {
-  std::string header;  // DataArray elements
-  std::string data;    // raw bytes after '_'
+// One appended array: its XML element and the source of its values. Frames
+// are streamed array by array through a small buffer, so writing one costs
+// a fixed few hundred KiB instead of a copy of the whole store.
+struct Array {
+  std::string vtk_type, name;
+  int components = 1;                      // in the file (2D vectors are written as 3)
+  std::size_t value_bytes = 8;
+  const std::vector<Real>* real[3] = {};   // Real components (2D: x, z)
+  const void* raw = nullptr;               // integer arrays: contiguous values
+  enum class Gen { None, Index, IndexPlusOne, Vertex } gen = Gen::None;  // cell arrays
+  int dim_components = 1;                  // Real components in the store
 
-  template <class T>
-  void add(const std::string& vtk_type, const std::string& name, int components, const std::vector<T>& values) {
-    header += fmt::format(
-        "        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"appended\" offset=\"{}\"/>\n",
-        vtk_type, name, components, data.size());
-    const std::uint64_t bytes = values.size() * sizeof(T);
-    data.append(reinterpret_cast<const char*>(&bytes), sizeof bytes);
-    data.append(reinterpret_cast<const char*>(values.data()), bytes);
-  }
+  std::uint64_t bytes(std::size_t n) const { return n * static_cast<std::size_t>(components) * value_bytes; }
 };
 
 template <int Dim>
-std::vector<double> interleave3(const std::vector<std::vector<Real>*>& comps, std::size_t n) {
-  // 2D (x, z) -> (x, 0, z); 3D as is; a scalar stays a scalar.
-  if (comps.size() == 1) return std::vector<double>(comps[0]->begin(), comps[0]->end());
-  std::vector<double> out(3 * n, 0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (Dim == 2) {
-      out[3 * i] = (*comps[0])[i];
-      out[3 * i + 2] = (*comps[1])[i];
+Array real_array(const std::string& name, const std::vector<std::vector<Real>*>& comps) {
+  Array a;
+  a.vtk_type = "Float64";
+  a.name = name;
+  a.dim_components = static_cast<int>(comps.size());
+  a.components = comps.size() == 1 ? 1 : 3;
+  for (std::size_t d = 0; d < comps.size(); ++d) a.real[d] = comps[d];
+  return a;
+}
+
+// Values [i0, i1) of `a` into buf (bytes), in file order.
+template <int Dim>
+std::size_t fill(const Array& a, std::size_t i0, std::size_t i1, std::vector<char>& buf) {
+  const std::size_t bytes = (i1 - i0) * static_cast<std::size_t>(a.components) * a.value_bytes;
+  buf.resize(bytes);
+  char* out = buf.data();
+  if (a.real[0]) {
+    auto* o = reinterpret_cast<double*>(out);
+    if (a.components == 1) {
+      for (std::size_t i = i0; i < i1; ++i) *o++ = (*a.real[0])[i];
     } else {
-      for (int d = 0; d < 3; ++d) out[3 * i + static_cast<std::size_t>(d)] = (*comps[static_cast<std::size_t>(d)])[i];
+      for (std::size_t i = i0; i < i1; ++i) {
+        // 2D (x, z) -> (x, 0, z); 3D as is.
+        if (Dim == 2) {
+          *o++ = (*a.real[0])[i];
+          *o++ = 0.0;
+          *o++ = (*a.real[1])[i];
+        } else {
+          for (int d = 0; d < 3; ++d) *o++ = (*a.real[d])[i];
+        }
+      }
+    }
+  } else if (a.raw) {
+    std::memcpy(out, static_cast<const char*>(a.raw) + i0 * a.value_bytes, bytes);
+  } else {
+    for (std::size_t i = i0; i < i1; ++i) {
+      if (a.gen == Array::Gen::Vertex) {
+        out[i - i0] = 1;  // VTK_VERTEX
+      } else {
+        const auto v = static_cast<std::int64_t>(a.gen == Array::Gen::Index ? i : i + 1);
+        std::memcpy(out + (i - i0) * 8, &v, 8);
+      }
     }
   }
-  return out;
+  return bytes;
 }
 }  // namespace
 
 template <int Dim>
-std::string vtu_document(const Particles<Dim>& P, double time) {
+void write_vtu(const std::filesystem::path& path, const Particles<Dim>& P, double time) {
   const std::size_t n = P.size();
-  Appended points, fields, cells;
-
-  const auto* pos = P.registry.find("position");
-  points.add("Float64", "Points", 3, interleave3<Dim>(std::get<0>(pos->components), n));
+  std::vector<Array> points, fields, cells;
+  points.push_back(real_array<Dim>("Points", std::get<0>(P.registry.find("position")->components)));
   for (const auto& f : P.registry.fields()) {
     if (!f.output) continue;
     std::visit(
         [&](const auto& comps) {
           using T = typename std::decay_t<decltype(*comps[0])>::value_type;
           if constexpr (std::is_same_v<T, Real>) {
-            fields.add("Float64", f.name, comps.size() == 1 ? 1 : 3, interleave3<Dim>(comps, n));
-          } else if constexpr (std::is_same_v<T, std::uint32_t>) {
-            fields.add("UInt32", f.name, 1, *comps[0]);
+            fields.push_back(real_array<Dim>(f.name, comps));
           } else {
-            fields.add("UInt8", f.name, 1, *comps[0]);
+            Array a;
+            a.vtk_type = std::is_same_v<T, std::uint32_t> ? "UInt32" : "UInt8";
+            a.name = f.name;
+            a.value_bytes = sizeof(T);
+            a.raw = comps[0]->data();
+            fields.push_back(a);
           }
         },
         f.components);
   }
-  std::vector<std::int64_t> conn(n), offs(n);
-  std::vector<std::uint8_t> types(n, 1);  // VTK_VERTEX
-  for (std::size_t i = 0; i < n; ++i) {
-    conn[i] = static_cast<std::int64_t>(i);
-    offs[i] = static_cast<std::int64_t>(i + 1);
-  }
-  cells.add("Int64", "connectivity", 1, conn);
-  cells.add("Int64", "offsets", 1, offs);
-  cells.add("UInt8", "types", 1, types);
-
-  // One appended block: shift the offsets of the later groups.
-  auto shift = [](std::string header, std::size_t by) {
-    std::string out;
-    std::size_t pos = 0;
-    while (true) {
-      const auto k = header.find("offset=\"", pos);
-      if (k == std::string::npos) break;
-      const auto e = header.find('"', k + 8);
-      const auto v = std::stoull(header.substr(k + 8, e - k - 8));
-      out += header.substr(pos, k + 8 - pos) + std::to_string(v + by);
-      pos = e;
-    }
-    return out + header.substr(pos);
+  auto cell_array = [](const char* name, const char* type, Array::Gen gen, std::size_t value_bytes) {
+    Array a;
+    a.vtk_type = type;
+    a.name = name;
+    a.gen = gen;
+    a.value_bytes = value_bytes;
+    return a;
   };
-  const std::size_t off_fields = points.data.size();
-  const std::size_t off_cells = off_fields + fields.data.size();
+  cells.push_back(cell_array("connectivity", "Int64", Array::Gen::Index, 8));
+  cells.push_back(cell_array("offsets", "Int64", Array::Gen::IndexPlusOne, 8));
+  cells.push_back(cell_array("types", "UInt8", Array::Gen::Vertex, 1));
+
+  // Offsets into the one appended block: points, then fields, then cells.
+  std::uint64_t offset = 0;
+  auto headers = [&](const std::vector<Array>& group) {
+    std::string h;
+    for (const auto& a : group) {
+      h += fmt::format(
+          "        <DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"appended\" offset=\"{}\"/>\n",
+          a.vtk_type, a.name, a.components, offset);
+      offset += sizeof(std::uint64_t) + a.bytes(n);
+    }
+    return h;
+  };
+  const std::string h_points = headers(points);
+  const std::string h_fields = headers(fields);
+  const std::string h_cells = headers(cells);
 
   std::string s;
   s += "<?xml version=\"1.0\"?>\n";
@@ -97,16 +133,33 @@ std::string vtu_document(const Particles<Dim>& P, double time) {
                    "format=\"ascii\">{:.17g}</DataArray>\n    </FieldData>\n",
                    time);
   s += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">\n", n, n);
-  s += "      <PointData Scalars=\"density\" Vectors=\"velocity\">\n" + shift(fields.header, off_fields) +
-       "      </PointData>\n";
-  s += "      <Points>\n" + points.header + "      </Points>\n";
-  s += "      <Cells>\n" + shift(cells.header, off_cells) + "      </Cells>\n";
+  s += "      <PointData Scalars=\"density\" Vectors=\"velocity\">\n" + h_fields + "      </PointData>\n";
+  s += "      <Points>\n" + h_points + "      </Points>\n";
+  s += "      <Cells>\n" + h_cells + "      </Cells>\n";
   s += "    </Piece>\n  </UnstructuredGrid>\n  <AppendedData encoding=\"raw\">\n   _";
-  s += points.data;
-  s += fields.data;
-  s += cells.data;
-  s += "\n  </AppendedData>\n</VTKFile>\n";
-  return s;
+
+  // Written whole to a temporary name and renamed, as write_file_atomic does.
+  const auto tmp = std::filesystem::path(path.string() + ".tmp");
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw std::runtime_error("cannot write " + tmp.string());
+    f.write(s.data(), static_cast<std::streamsize>(s.size()));
+    constexpr std::size_t chunk = 4096;  // particles per buffer fill
+    std::vector<char> buf;
+    for (const auto* group : {&points, &fields, &cells})
+      for (const auto& a : *group) {
+        const std::uint64_t bytes = a.bytes(n);
+        f.write(reinterpret_cast<const char*>(&bytes), sizeof bytes);
+        for (std::size_t i0 = 0; i0 < n; i0 += chunk) {
+          const std::size_t len = fill<Dim>(a, i0, std::min(n, i0 + chunk), buf);
+          f.write(buf.data(), static_cast<std::streamsize>(len));
+        }
+      }
+    const std::string tail = "\n  </AppendedData>\n</VTKFile>\n";
+    f.write(tail.data(), static_cast<std::streamsize>(tail.size()));
+    if (!f) throw std::runtime_error("write failed: " + tmp.string());
+  }
+  std::filesystem::rename(tmp, path);
 }
 
 void PvdSeries::add(double time, const std::string& relative_file) {
@@ -119,7 +172,7 @@ void PvdSeries::add(double time, const std::string& relative_file) {
   write_file_atomic(pvd_, s);
 }
 
-template std::string vtu_document<2>(const Particles<2>&, double);
-template std::string vtu_document<3>(const Particles<3>&, double);
+template void write_vtu<2>(const std::filesystem::path&, const Particles<2>&, double);
+template void write_vtu<3>(const std::filesystem::path&, const Particles<3>&, double);
 
 }  // namespace damsph

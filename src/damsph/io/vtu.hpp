@@ -13,8 +13,11 @@
 
 namespace damsph {
 
+// Writes one frame to `path` (via a temporary name and a rename, so a reader
+// never sees half a file), streaming the arrays: memory use does not grow
+// with the particle count.
 template <int Dim>
-std::string vtu_document(const Particles<Dim>& P, double time);
+void write_vtu(const std::filesystem::path& path, const Particles<Dim>& P, double time);
 
 // Keeps the list of frames and rewrites the .pvd after every frame, so the
 // series is valid even if the run stops.

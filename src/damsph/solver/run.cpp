@@ -132,7 +132,7 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt) {
   auto write_frame = [&] {
     const std::string name = fmt::format("frames/frame_{:05d}.vtu", frame++);
     sim.refresh_pressure();
-    write_file_atomic(opt.out / name, vtu_document<Dim>(sim.particles(), sim.time()));
+    write_vtu<Dim>(opt.out / name, sim.particles(), sim.time());
     pvd.add(sim.time(), name);
     last_frame_time = sim.time();
   };
@@ -353,7 +353,7 @@ std::size_t geometry_dim(const CaseConfig& c, const fs::path& out, bool force) {
   Simulation<Dim> sim(c);  // builds and validates the particles before anything is written
   prepare_output_folder(out, force);
   write_file_atomic(out / "case.toml", resolved_case_toml(c));
-  write_file_atomic(out / "geometry.vtu", vtu_document<Dim>(sim.particles(), 0.0));
+  write_vtu<Dim>(out / "geometry.vtu", sim.particles(), 0.0);
   return sim.particles().size();
 }
 
