@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <iostream>
+#include <unistd.h>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -92,6 +93,14 @@ int validate(const std::string& suite_name, const std::string& out, const std::v
 }  // namespace
 
 int main(int argc, char** argv) {
+  // OpenMP threads spin at every barrier by default: on a loaded machine that
+  // takes the cores the working threads need (2 threads ran 4-6x slower than
+  // with passive waiting). libgomp reads its settings once, at load time, so
+  // unless the user chose a policy, restart once with passive waiting.
+  if (!std::getenv("OMP_WAIT_POLICY") && !std::getenv("GOMP_SPINCOUNT")) {
+    setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+    execv("/proc/self/exe", argv);  // returns only on failure: run as is
+  }
   CLI::App app{"damsph: weakly-compressible SPH for dam-break floods and the forces on structures"};
   app.set_version_flag("--version", damsph::damsph_version());
   app.require_subcommand(1);
