@@ -79,7 +79,7 @@ class CellList {
   // dx = x_i - x_j. Order is fixed by the sorted layout, so sums are
   // reproducible for any thread count.
   template <class F>
-  void for_each_neighbor(const PositionsView<Dim>& x, std::size_t i, F&& f) const {
+  DAMSPH_INLINE void for_each_neighbor(const PositionsView<Dim>& x, std::size_t i, F&& f) const {
     Vec<Dim> xi;
     for (int d = 0; d < Dim; ++d) xi[d] = x[d][i];
     for_each_near(x, xi, i, std::forward<F>(f));
@@ -87,8 +87,9 @@ class CellList {
 
   // The same for an arbitrary point p (skip: an index to leave out, or
   // no_skip): f(j, p - x_j, r2).
+  // Inlined into the caller's loop, so that its per-pair sums stay in registers.
   template <class F>
-  void for_each_near(const PositionsView<Dim>& x, const Vec<Dim>& p, std::size_t skip, F&& f) const {
+  DAMSPH_INLINE void for_each_near(const PositionsView<Dim>& x, const Vec<Dim>& p, std::size_t skip, F&& f) const {
     std::array<std::int64_t, Dim> ci;
     for (int d = 0; d < Dim; ++d) ci[d] = cell_coord(p[d], d);
     const Real r2max = radius_ * radius_;

@@ -19,6 +19,7 @@ struct PairContext {
   Real rho_a, rho_b;
   Real c_a, c_b;     // sound speeds, m/s
   Real mass_b;       // kg
+  Real mu;           // h vab.dx / (r2 + eta^2), eta^2 = 0.01 h^2, m/s (set with the densities)
 };
 
 }  // namespace damsph

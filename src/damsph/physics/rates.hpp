@@ -78,10 +78,11 @@ DAMSPH_INLINE inline PairContext<Dim> pair_geometry(const Particles<Dim>& P, std
   return c;
 }
 
-// Densities, sound speeds and mass of the pair (rho_a, c_a of a given).
+// Densities, sound speeds, mass and mu of the pair (rho_a, c_a of a given).
 template <int Dim>
 DAMSPH_INLINE inline void pair_state(PairContext<Dim>& c, const Particles<Dim>& P, Real rho_a, Real c_a,
-                                     const TaitEos& eos) {
+                                     const TaitEos& eos, Real h) {
+  c.mu = h * c.vdotr / (c.r2 + 0.01 * h * h);
   c.rho_a = rho_a;
   c.rho_b = P.rho[c.b];
   c.c_a = c_a;
@@ -121,7 +122,6 @@ RateLimits compute_rates_impl(Particles<Dim>& P, const Neighbors& nb, const Kern
   for (int d = 0; d < Dim; ++d) X[d] = P.x[d];
   const Real m = P.mass;
   const Real h = prm.h;
-  const Real eta2 = 0.01 * h * h;
   const bool use_xsph = prm.xsph_eps > 0;
   Real dtf = std::numeric_limits<Real>::infinity();
   Real dtcv = std::numeric_limits<Real>::infinity();
@@ -167,14 +167,14 @@ RateLimits compute_rates_impl(Particles<Dim>& P, const Neighbors& nb, const Kern
         drho += m * dot(c.vab, c.grad);
         if (!fluid_a) return;
 
-        pair_state(c, P, rho_a, c_a, eos);
+        pair_state(c, P, rho_a, c_a, eos, h);
         if constexpr (Diffusion::active)
           if (fluid_b) drho += diffusion.drho(c);
         const Real rho_b = c.rho_b;
         const Vec<Dim> da = momentum_pair(c, pa, P.p[j] / (rho_b * rho_b), visc);
         acc += da;
         de -= (fluid_b ? 0.5 : 1.0) * dot(da, c.vab);
-        visc_max = std::max(visc_max, std::abs(h * c.vdotr / (r2 + eta2)));
+        visc_max = std::max(visc_max, std::abs(c.mu));
         if (use_xsph && fluid_b) {
           const Real w = m / (0.5 * (rho_a + rho_b)) * kernel.W(r);
           for (int d = 0; d < Dim; ++d) xs[d] -= w * c.vab[d];
@@ -249,7 +249,7 @@ std::vector<Vec<Dim>> boundary_forces_impl(Particles<Dim>& P, const Neighbors& n
       }
       PairContext<Dim> c = pair_geometry<UseKgc>(P, a, b, va, dx, r2, std::sqrt(r2), kernel, kgc);
       const Real rho_a = P.rho[a];
-      pair_state(c, P, rho_a, eos.sound_speed(rho_a), eos);
+      pair_state(c, P, rho_a, eos.sound_speed(rho_a), eos, kernel.h());
       f -= momentum_pair(c, P.p[a] / (rho_a * rho_a), pb, visc) * m;  // reaction on b
     });
     force[b] = f;

@@ -30,7 +30,9 @@ namespace damsph {
 class ArtificialViscosity {
  public:
   static constexpr const char* name = "artificial";
-  ArtificialViscosity(Real alpha, Real h) : alpha_(alpha), h_(h), eta2_(0.01 * h * h) {}
+  // mu_ab comes with the pair (PairContext::mu, computed once for this term
+  // and the time-step limit); h is the kernel's.
+  ArtificialViscosity(Real alpha, Real /*h*/) : alpha_(alpha) {}
 
   template <int Dim, class Kernel, class Neighbors>
   void prepare(const Particles<Dim>&, const Neighbors&, const Kernel&) {}
@@ -38,14 +40,13 @@ class ArtificialViscosity {
   template <int Dim>
   void accumulate(const PairContext<Dim>& p, Vec<Dim>& acc) const {
     if (p.vdotr >= 0) return;
-    const Real mu = h_ * p.vdotr / (p.r2 + eta2_);
-    const Real pi_ab = -alpha_ * 0.5 * (p.c_a + p.c_b) * mu / (0.5 * (p.rho_a + p.rho_b));
+    const Real pi_ab = -alpha_ * 0.5 * (p.c_a + p.c_b) * p.mu / (0.5 * (p.rho_a + p.rho_b));
     const Real s = -p.mass_b * pi_ab;
     for (int d = 0; d < Dim; ++d) acc[d] += s * p.grad[d];
   }
 
  private:
-  Real alpha_, h_, eta2_;
+  Real alpha_;
 };
 
 class LaminarViscosity {
