@@ -18,6 +18,9 @@ old="${1:?usage: bench/compare.sh OLD_BINARY [NEW_BINARY]}"
 new="${2:-$here/../build/damsph}"
 repeats="${REPEATS:-3}"
 cases="${CASES:-val2d_21k val2d_130k dambreak3d}"
+# Both binaries wait passively (spinning threads on a shared machine measure
+# the load, not the code), unless the caller set a policy.
+export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
