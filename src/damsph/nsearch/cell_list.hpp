@@ -79,7 +79,7 @@ class CellList {
   // dx = x_i - x_j. Order is fixed by the sorted layout, so sums are
   // reproducible for any thread count.
   template <class F>
-  void for_each_neighbor(const PositionsView<Dim>& x, std::size_t i, F&& f) const {
+  DAMSPH_INLINE void for_each_neighbor(const PositionsView<Dim>& x, std::size_t i, F&& f) const {
     Vec<Dim> xi;
     for (int d = 0; d < Dim; ++d) xi[d] = x[d][i];
     for_each_near(x, xi, i, std::forward<F>(f));
@@ -87,14 +87,15 @@ class CellList {
 
   // The same for an arbitrary point p (skip: an index to leave out, or
   // no_skip): f(j, p - x_j, r2).
+  // Inlined into the caller's loop, so that its per-pair sums stay in registers.
   template <class F>
-  void for_each_near(const PositionsView<Dim>& x, const Vec<Dim>& p, std::size_t skip, F&& f) const {
+  DAMSPH_INLINE void for_each_near(const PositionsView<Dim>& x, const Vec<Dim>& p, std::size_t skip, F&& f) const {
     std::array<std::int64_t, Dim> ci;
     for (int d = 0; d < Dim; ++d) ci[d] = cell_coord(p[d], d);
     const Real r2max = radius_ * radius_;
     const std::int64_t x_lo = std::max<std::int64_t>(ci[0] - 1, 0);
     const std::int64_t x_hi = std::min<std::int64_t>(ci[0] + 1, n_[0] - 1);
-    auto row = [&](std::int64_t row_offset) {
+    auto row = [&](std::int64_t row_offset) DAMSPH_INLINE {
       const auto b = cell_start_[static_cast<std::size_t>(row_offset + x_lo)];
       const auto e = cell_start_[static_cast<std::size_t>(row_offset + x_hi + 1)];
       for (std::uint32_t j = b; j < e; ++j) {

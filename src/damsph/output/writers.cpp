@@ -201,7 +201,7 @@ template <int Dim>
 void RunWriters<Dim>::frame(Simulation<Dim>& sim) {
   const std::string name = fmt::format("frames/frame_{:05d}.vtu", frame_times_.size());
   sim.refresh_pressure();
-  write_file_atomic(out_ / name, vtu_document<Dim>(sim.particles(), sim.time()));
+  write_vtu<Dim>(out_ / name, sim.particles(), sim.time());
   pvd_.add(sim.time(), name);
   frame_times_.push_back(sim.time());
 }

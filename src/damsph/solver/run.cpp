@@ -436,7 +436,7 @@ std::size_t geometry_dim(const CaseConfig& c, const fs::path& out, bool force) {
   Simulation<Dim> sim(c);  // builds and validates the particles before anything is written
   prepare_output_folder(out, force);
   write_file_atomic(out / "case.toml", resolved_case_toml(c));
-  write_file_atomic(out / "geometry.vtu", vtu_document<Dim>(sim.particles(), 0.0));
+  write_vtu<Dim>(out / "geometry.vtu", sim.particles(), 0.0);
   return sim.particles().size();
 }
 
