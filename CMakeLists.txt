@@ -9,24 +9,31 @@ option(DAMSPH_NATIVE "Tune for this machine's CPU (-march=native); off for porta
 option(DAMSPH_BUILD_TESTS "Build the tests" ON)
 option(DAMSPH_BUILD_BENCH "Build the benchmarks" ON)
 option(DAMSPH_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(DAMSPH_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
 
 include(cmake/warnings.cmake)
+include(cmake/version.cmake)
+damsph_git_commit(DAMSPH_GIT_COMMIT)
 
 add_library(damsph_core
   src/damsph/core/particles.cpp
+  src/damsph/core/version.cpp
   src/damsph/case/case_reader.cpp
   src/damsph/geometry/setup.cpp
   src/damsph/geometry/shapes.cpp
   src/damsph/geometry/stl.cpp
   src/damsph/io/files.cpp
+  src/damsph/io/json.cpp
   src/damsph/io/vtu.cpp
   src/damsph/output/water_level.cpp
+  src/damsph/solver/batch.cpp
   src/damsph/solver/floating.cpp
   src/damsph/solver/simulation.cpp
   src/damsph/solver/run.cpp
@@ -36,8 +43,10 @@ add_library(damsph_core
 add_library(damsph::core ALIAS damsph_core)
 target_include_directories(damsph_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_features(damsph_core PUBLIC cxx_std_20)
-target_compile_definitions(damsph_core PRIVATE DAMSPH_VERSION="${PROJECT_VERSION}")
-target_link_libraries(damsph_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt PRIVATE spdlog::spdlog tomlplusplus::tomlplusplus)
+# Only version.cpp reads these, so a new commit recompiles one file.
+set_source_files_properties(src/damsph/core/version.cpp PROPERTIES COMPILE_DEFINITIONS
+  "DAMSPH_VERSION=\"${PROJECT_VERSION}\";DAMSPH_GIT_COMMIT=\"${DAMSPH_GIT_COMMIT}\";DAMSPH_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
+target_link_libraries(damsph_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json PRIVATE spdlog::spdlog tomlplusplus::tomlplusplus)
 damsph_set_warnings(damsph_core)
 if(DAMSPH_NATIVE)
   target_compile_options(damsph_core PUBLIC -march=native)
@@ -49,10 +58,17 @@ endif()
 
 add_executable(damsph apps/damsph.cpp)
 target_link_libraries(damsph PRIVATE damsph::core CLI11::CLI11)
-# Where the plotting scripts live: the study commands call them for their PNGs.
-target_compile_definitions(damsph PRIVATE DAMSPH_TOOLS_DIR="${PROJECT_SOURCE_DIR}/tools"
-                                          DAMSPH_CASES_DIR="${PROJECT_SOURCE_DIR}/cases")
+# The source tree: where a build-tree binary finds tools/ and cases/ (an
+# installed one uses PREFIX/share/damsph/, see below).
+target_compile_definitions(damsph PRIVATE DAMSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 damsph_set_warnings(damsph)
+
+# `cmake --install build --prefix P`: P/bin/damsph and, beside it in
+# P/share/damsph/, the plotting scripts, the shipped cases and the validation
+# data the scripts read (tools/../data), so the tree can move anywhere.
+install(TARGETS damsph RUNTIME DESTINATION bin)
+install(DIRECTORY tools cases data DESTINATION share/damsph
+        PATTERN "__pycache__" EXCLUDE PATTERN "*.pyc" EXCLUDE)
 
 if(DAMSPH_BUILD_TESTS)
   enable_testing()
@@ -60,4 +76,12 @@ if(DAMSPH_BUILD_TESTS)
 endif()
 if(DAMSPH_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(DAMSPH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "DAMSPH_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # The library too gets coverage instrumentation, so the fuzzer sees its branches.
+  target_compile_options(damsph_core PRIVATE -fsanitize=fuzzer-no-link)
+  add_subdirectory(fuzz)
 endif()

@@ -18,6 +18,27 @@
 #include "damsph/solver/validate.hpp"
 
 namespace {
+namespace fs = std::filesystem;
+
+// The folder of the plotting scripts ("tools") or of the shipped cases
+// ("cases"). An installed binary PREFIX/bin/damsph finds them in
+// PREFIX/share/damsph/; a binary in its build tree, which has no such
+// folder beside it, uses the source tree it was built from.
+fs::path resource_dir(const char* name) {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / "share" / "damsph" / name;
+    if (fs::is_directory(installed, ec)) return installed;
+  }
+  return fs::path(DAMSPH_SOURCE_DIR) / name;
+}
+
+const fs::path& tools_dir() {
+  static const fs::path dir = resource_dir("tools");
+  return dir;
+}
+
 // Runs the kernel study, then its plotting script for the PNGs and the table.
 int study_kernels(const std::string& case_file, const std::string& out, const std::vector<std::string>& sets,
                   bool force) {
@@ -32,7 +53,7 @@ int study_kernels(const std::string& case_file, const std::string& out, const st
                              r.summary.status);
     all_ok = all_ok && r.summary.status == "completed";
   }
-  const std::string cmd = fmt::format("/usr/bin/python3 '{}/plot_kernel_study.py' '{}'", DAMSPH_TOOLS_DIR, out);
+  const std::string cmd = fmt::format("/usr/bin/python3 '{}/plot_kernel_study.py' '{}'", tools_dir().string(), out);
   if (std::system(cmd.c_str()) != 0) {
     std::cerr << "damsph: the runs are in " << out << " but the plots failed (" << cmd << ")\n";
     return 1;
@@ -52,7 +73,7 @@ int sweep(const std::string& case_file, const std::string& out, const std::vecto
   const auto outcomes = damsph::run_sweep(case_file, so);
   bool all_ok = true;
   for (const auto& o : outcomes) all_ok = all_ok && o.status == "completed";
-  const std::string cmd = fmt::format("/usr/bin/python3 '{}/sweep_report.py' '{}'", DAMSPH_TOOLS_DIR, out);
+  const std::string cmd = fmt::format("/usr/bin/python3 '{}/sweep_report.py' '{}'", tools_dir().string(), out);
   const bool report_ok = std::system(cmd.c_str()) == 0;
   if (!report_ok)
     std::cerr << "damsph: the runs are in " << out << "/runs but the report is incomplete (" << cmd << ")\n";
@@ -68,7 +89,7 @@ int validate(const std::string& suite_name, const std::string& out, const std::v
              bool force) {
   std::filesystem::path manifest = suite_name;
   if (suite_name == "2d" || suite_name == "3d")
-    manifest = std::filesystem::path(DAMSPH_CASES_DIR) / "study" / suite_name / "validate.toml";
+    manifest = resource_dir("cases") / "study" / suite_name / "validate.toml";
   const auto suite = damsph::read_suite(manifest);
   damsph::SuiteOptions so;
   so.out = out;
@@ -80,7 +101,7 @@ int validate(const std::string& suite_name, const std::string& out, const std::v
   bool all_ok = true;
   for (const auto& o : outcomes) all_ok = all_ok && o.status == "completed";
   if (!suite.report.empty()) {
-    const std::string cmd = fmt::format("/usr/bin/python3 '{}/{}' '{}'", DAMSPH_TOOLS_DIR, suite.report, out);
+    const std::string cmd = fmt::format("/usr/bin/python3 '{}/{}' '{}'", tools_dir().string(), suite.report, out);
     if (std::system(cmd.c_str()) != 0) {
       std::cerr << "damsph: the runs are in " << out << "/runs but the report failed (" << cmd << ")\n";
       return 1;
@@ -93,7 +114,9 @@ int validate(const std::string& suite_name, const std::string& out, const std::v
 
 int main(int argc, char** argv) {
   CLI::App app{"damsph: weakly-compressible SPH for dam-break floods and the forces on structures"};
-  app.set_version_flag("--version", damsph::damsph_version());
+  // The version, and where this binary takes its scripts and shipped cases from.
+  app.set_version_flag("--version", fmt::format("{}\ntools: {}\ncases: {}", damsph::version_text(),
+                                                tools_dir().string(), resource_dir("cases").string()));
   app.require_subcommand(1);
 
   std::string case_file, out_dir;
@@ -181,7 +204,7 @@ int main(int argc, char** argv) {
     if (*geometry) {
       const auto n = damsph::write_geometry(cfg, out_dir, force);
       std::cerr << fmt::format("damsph: {} particles written to {}/geometry.vtu\n", n, out_dir);
-      const std::string cmd = fmt::format("/usr/bin/python3 '{}/plot_geometry.py' '{}'", DAMSPH_TOOLS_DIR, out_dir);
+      const std::string cmd = fmt::format("/usr/bin/python3 '{}/plot_geometry.py' '{}'", tools_dir().string(), out_dir);
       if (std::system(cmd.c_str()) != 0) {
         std::cerr << "damsph: the preview failed (" << cmd << ")\n";
         return 1;

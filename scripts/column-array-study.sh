@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-build/column-arrays}
-bash scripts/setup.sh
+bash scripts/setup.sh damsph
 case=cases/study/arrays/column_array.toml
 build/damsph sweep "$case" --out "$out/dx-0.0225"
 build/damsph sweep "$case" --set particles.dx=0.015 --out "$out/dx-0.015"

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Installs what damsph needs (Debian 12 packages) and builds it in build/.
+# Installs what damsph needs (Debian 12 packages) and builds it in build/:
+# the targets given as arguments (e.g. `setup.sh damsph`), or all of them.
 # Safe to run again: apt skips what is installed, ninja rebuilds what changed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=(cmake ninja-build g++ libtomlplusplus-dev libcli11-dev libfmt-dev libspdlog-dev
+packages=(cmake ninja-build g++ libtomlplusplus-dev libcli11-dev libfmt-dev libspdlog-dev nlohmann-json3-dev
           libgtest-dev libgmock-dev libbenchmark-dev python3 python3-numpy python3-matplotlib python3-vtk9)
 missing=()
 for p in "${packages[@]}"; do
@@ -19,4 +20,4 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release ${DAMSPH_CMAKE_ARGS:-}
-cmake --build build
+cmake --build build ${1:+--target "$@"}

@@ -6,7 +6,7 @@
 # Extra arguments go to ctest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+bash scripts/setup.sh damsph_tests
 (cd build && ctest -L validation_full --output-on-failure --timeout 7200 "$@")
 build/damsph validate 2d --out build/validate-2d
 build/damsph validate 3d --out build/validate-3d

@@ -1,9 +1,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One executable per tier; ctest labels select the tier.
+# One executable per tier; ctest labels select the tier. damsph_tests builds
+# them all with the executable (scripts/test.sh), without the benchmarks.
+add_custom_target(damsph_tests)
+add_dependencies(damsph_tests damsph)
 function(damsph_test name label)
   add_executable(${name} ${ARGN})
+  add_dependencies(damsph_tests ${name})
   target_link_libraries(${name} PRIVATE damsph::core GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE DAMSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -21,8 +25,12 @@ damsph_test(regression_tests regression
   regression/test_still_water.cpp regression/test_determinism.cpp regression/test_cli.cpp
   regression/test_cases.cpp regression/test_numerics.cpp regression/test_moving_gate.cpp
   regression/test_forces.cpp regression/test_study_cases_2d.cpp regression/test_floating.cpp
-  regression/test_sweep.cpp)
+  regression/test_sweep.cpp regression/test_install.cpp)
 add_dependencies(regression_tests damsph)
+# test_install.cpp installs this build tree and checks --version's build type.
+target_compile_definitions(regression_tests PRIVATE DAMSPH_BUILD_DIR="${PROJECT_BINARY_DIR}"
+                                                    DAMSPH_CMAKE="${CMAKE_COMMAND}"
+                                                    DAMSPH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
 damsph_test(validation_quick_tests validation_quick validation/test_martin_moyce.cpp)
 # Full validation (finer resolutions, on demand: scripts/validate-full.sh).
 damsph_test(validation_full_tests validation_full validation/test_martin_moyce.cpp)

@@ -952,7 +952,7 @@ std::string resolved_case_toml(const CaseConfig& c) {
   const int dim = c.dimension;
   std::string s;
   s += "# Resolved case: every key with its value in force (defaults included).\n";
-  s += fmt::format("# Derived: h = {} m, c0 = {} m/s, Tait B = {} Pa, h_swl = {} m\n\n", c.h, c.physics.c0,
+  s += fmt::format("# Derived: h = {:.15g} m, c0 = {:.15g} m/s, Tait B = {:.15g} Pa, h_swl = {:.15g} m\n\n", c.h, c.physics.c0,
                    c.tait_b, c.h_swl);
   s += fmt::format("[case]\nname = {}\ndescription = {}\ndimension = {}\n\n", quoted(c.name),
                    quoted(c.description), dim);

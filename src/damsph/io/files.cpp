@@ -1,7 +1,8 @@
 #include "damsph/io/files.hpp"
 
+#include "damsph/io/json.hpp"
+
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <stdexcept>
 
@@ -26,33 +27,15 @@ std::string read_text(const std::filesystem::path& p) {
 }
 
 std::string json_string(const std::string& s) {
-  std::string o = "\"";
-  for (const char ch : s) {
-    switch (ch) {
-      case '"': o += "\\\""; break;
-      case '\\': o += "\\\\"; break;
-      case '\n': o += "\\n"; break;
-      case '\t': o += "\\t"; break;
-      default:
-        // Other control characters as \u escapes: JSON forbids them raw.
-        if (static_cast<unsigned char>(ch) < 0x20) {
-          static const char* hex = "0123456789abcdef";
-          o += "\\u00";
-          o += hex[(ch >> 4) & 0xf];
-          o += hex[ch & 0xf];
-        } else {
-          o += ch;
-        }
-    }
-  }
-  return o + "\"";
+  return Json(s).dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 
 std::string summary_field(const std::string& json, const std::string& key) {
-  const std::regex re("\"" + key + "\"\\s*:\\s*(\"([^\"]*)\"|[-+0-9.eE]+)");
-  std::smatch m;
-  if (!std::regex_search(json, m, re)) return {};
-  return m[2].matched ? m[2].str() : m[1].str();
+  const Json j = Json::parse(json, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object()) return {};
+  const auto it = j.find(key);
+  if (it == j.end() || !(it->is_string() || it->is_number())) return {};
+  return it->is_string() ? it->get<std::string>() : it->dump();
 }
 
 }  // namespace damsph

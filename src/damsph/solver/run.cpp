@@ -22,13 +22,7 @@
 #include "damsph/output/water_level.hpp"
 #include "damsph/solver/simulation.hpp"
 
-#ifndef DAMSPH_VERSION
-#define DAMSPH_VERSION "0.0.0"
-#endif
-
 namespace damsph {
-
-std::string damsph_version() { return DAMSPH_VERSION; }
 
 namespace {
 
@@ -118,7 +112,7 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt) {
   const auto e0 = energies(sim);
   s.fluid_particles = e0.fluid;
   s.boundary_particles = e0.boundary;
-  log.info("damsph {} case '{}' ({}D): {} fluid + {} boundary particles, dx = {} m, h = {} m, c0 = {:.4g} m/s, "
+  log.info("damsph {} case '{}' ({}D): {} fluid + {} boundary particles, dx = {} m, h = {:.15g} m, c0 = {:.4g} m/s, "
            "{} threads",
            damsph_version(), c.name, Dim, e0.fluid, e0.boundary, c.particles.dx, c.h, c.physics.c0, s.threads);
   write_file_atomic(opt.out / "summary.json", summary_json(c, s));

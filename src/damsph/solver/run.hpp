@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "damsph/case/case_config.hpp"
+#include "damsph/core/version.hpp"
 
 namespace damsph {
 
@@ -45,7 +46,5 @@ RunSummary run_case(const CaseConfig& c, const RunOptions& opt);
 // OUT/geometry.vtu (fluid, tank and obstacle particles with their body ids).
 // The same no-overwrite rule as run_case. Returns the particle count.
 std::size_t write_geometry(const CaseConfig& c, const std::filesystem::path& out, bool force);
-
-std::string damsph_version();
 
 }  // namespace damsph

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "damsph/io/files.hpp"
+#include "damsph/solver/batch.hpp"
 
 namespace damsph {
 
@@ -24,19 +25,23 @@ std::vector<StudyRow> kernel_study(const std::string& case_file, const StudyOpti
     fs::remove_all(opt.out);
   }
   fs::create_directories(opt.out);
+  std::vector<BatchRun> batch;
+  for (std::size_t i = 0; i < kernels.size(); ++i) batch.push_back({kernels[i], &cases[i]});
+  BatchOptions bo;
+  bo.runs = opt.out;
+  bo.console_log = opt.console_log;
+  // Kept current: a stop leaves the rows so far.
+  bo.record = [&](const std::vector<BatchOutcome>& done) {
+    std::string csv = "kernel,fluid_particles,boundary_particles,steps,wall_seconds,status\n";
+    for (const auto& o : done) {
+      const RunSummary& s = o.summary;
+      csv += fmt::format("{},{},{},{},{:.4f},{}\n", o.name, s.fluid_particles, s.boundary_particles, s.steps,
+                         s.wall_seconds, s.status);
+    }
+    write_file_atomic(opt.out / "kernel_study.csv", csv);
+  };
   std::vector<StudyRow> rows;
-  std::string csv = "kernel,fluid_particles,boundary_particles,steps,wall_seconds,status\n";
-  for (std::size_t i = 0; i < kernels.size(); ++i) {
-    RunOptions ro;
-    ro.out = opt.out / kernels[i];
-    ro.progress = false;
-    ro.console_log = opt.console_log;
-    const RunSummary s = run_case(cases[i], ro);
-    rows.push_back({kernels[i], s});
-    csv += fmt::format("{},{},{},{},{:.4f},{}\n", kernels[i], s.fluid_particles, s.boundary_particles, s.steps,
-                       s.wall_seconds, s.status);
-    write_file_atomic(opt.out / "kernel_study.csv", csv);  // kept current: a stop leaves the rows so far
-  }
+  for (const auto& o : run_batch(batch, bo)) rows.push_back({o.name, o.summary});
   return rows;
 }
 

@@ -3,13 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
-#include <fstream>
-#include <regex>
 #include <sstream>
 #include <toml++/toml.h>
 
 #include "damsph/io/files.hpp"
+#include "damsph/io/json.hpp"
 
 namespace damsph {
 
@@ -126,15 +124,7 @@ std::string override_value(const SweepAxis& a, const SweepValue& v) {
 
 std::string value_name(const SweepAxis& a, const SweepValue& v) { return name_safe(a.label + "-" + v.name + a.unit); }
 
-std::string json_value(const SweepValue& v) { return v.number ? fmt::format("{}", *v.number) : json_string(v.name); }
-
-bool finished_state(RunFolderState s) { return s == RunFolderState::Completed || s == RunFolderState::Unstable; }
-
-std::string clock(double s) {
-  const long t = static_cast<long>(s + 0.5);
-  return t >= 3600 ? fmt::format("{}:{:02d}:{:02d}", t / 3600, (t / 60) % 60, t % 60)
-                   : fmt::format("{}:{:02d}", t / 60, t % 60);
-}
+Json json_value(const SweepValue& v) { return v.number ? json_number(*v.number) : Json(v.name); }
 
 }  // namespace
 
@@ -347,26 +337,6 @@ std::vector<SweepRun> expand_sweep(const SweepSpec& spec, bool quick) {
   return runs;
 }
 
-const char* name_of(RunFolderState s) {
-  switch (s) {
-    case RunFolderState::Missing: return "missing";
-    case RunFolderState::Incomplete: return "incomplete";
-    case RunFolderState::Stale: return "stale";
-    case RunFolderState::Completed: return "completed";
-    case RunFolderState::Unstable: return "unstable";
-  }
-  return "?";
-}
-
-RunFolderState run_folder_state(const fs::path& folder, const std::string& resolved_case) {
-  if (!fs::exists(folder)) return RunFolderState::Missing;
-  if (!fs::exists(folder / "summary.json")) return RunFolderState::Incomplete;
-  const std::string status = summary_field(read_text(folder / "summary.json"), "status");
-  if (status != "completed" && status != "unstable") return RunFolderState::Incomplete;
-  if (read_text(folder / "case.toml") != resolved_case) return RunFolderState::Stale;
-  return status == "completed" ? RunFolderState::Completed : RunFolderState::Unstable;
-}
-
 namespace {
 
 std::string sweep_json(const SweepSpec& spec, bool quick, const std::vector<SweepRun>& runs,
@@ -376,50 +346,44 @@ std::string sweep_json(const SweepSpec& spec, bool quick, const std::vector<Swee
     for (const auto& [key, vals] : spec.quick_values)
       for (auto& a : axes)
         if (a.key == key) a.values = vals;
-  std::string j = "{\n";
-  j += fmt::format("  \"case_file\": {},\n", json_string(fs::absolute(spec.file).lexically_normal().string()));
-  j += fmt::format("  \"quick\": {},\n", quick);
-  j += "  \"sets\": [";
-  for (std::size_t i = 0; i < sets.size(); ++i) j += (i ? ", " : "") + json_string(sets[i]);
-  j += "],\n  \"axes\": [\n";
-  for (std::size_t i = 0; i < axes.size(); ++i) {
-    const auto& a = axes[i];
-    j += fmt::format("    {{\"key\": {}, \"label\": {}, \"unit\": {}, \"scale\": {}, \"values\": [", json_string(a.key),
-                     json_string(a.label), json_string(a.unit), a.scale);
-    for (std::size_t k = 0; k < a.values.size(); ++k) j += (k ? ", " : "") + json_value(a.values[k]);
-    j += fmt::format("]}}{}\n", i + 1 < axes.size() ? "," : "");
+  Json j;
+  j["case_file"] = fs::absolute(spec.file).lexically_normal().string();
+  j["quick"] = quick;
+  j["sets"] = sets;
+  j["axes"] = Json::array();
+  for (const auto& a : axes) {
+    Json values = Json::array();
+    for (const auto& v : a.values) values.push_back(json_value(v));
+    j["axes"].push_back({{"key", a.key}, {"label", a.label}, {"unit", a.unit}, {"scale", json_number(a.scale)},
+                         {"values", values}});
   }
   const auto& r = spec.report;
-  j += fmt::format(
-      "  ],\n  \"report\": {{\"rows\": {}, \"columns\": {}, \"force\": {}, \"smooth\": {}, \"study\": {}, "
-      "\"study_rows\": {}, \"study_columns\": {}}},\n",
-      json_string(r.rows), json_string(r.columns), json_string(r.force), r.smooth, json_string(r.study),
-      json_string(r.study_rows), json_string(r.study_columns));
-  j += "  \"runs\": [\n";
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const auto& run = runs[i];
+  j["report"] = {{"rows", r.rows},   {"columns", r.columns},       {"force", r.force},
+                 {"smooth", json_number(r.smooth)}, {"study", r.study}, {"study_rows", r.study_rows},
+                 {"study_columns", r.study_columns}};
+  j["runs"] = Json::array();
+  for (const auto& run : runs) {
     std::string status = "pending";
     double wall = 0;
     for (const auto& d : done)
       if (d.run.name == run.name) status = d.status, wall = d.wall_seconds;
-    j += fmt::format("    {{\"name\": {}, \"group\": {}, \"folder\": {}, \"status\": {}, \"wall_seconds\": {:.3f}, ",
-                     json_string(run.name), json_string(run.group), json_string("runs/" + run.name),
-                     json_string(status), wall);
-    j += "\"values\": {";
-    bool first = true;
+    Json values = Json::object();
     for (std::size_t a = 0; a < axes.size(); ++a) {
       if (run.values[a].empty()) continue;
       const SweepValue* v = nullptr;
       for (const auto& x : axes[a].values)
         if (x.name == run.values[a]) v = &x;
-      j += fmt::format("{}{}: {}", first ? "" : ", ", json_string(axes[a].key), v ? json_value(*v) : "null");
-      first = false;
+      values[axes[a].key] = v ? json_value(*v) : Json(nullptr);
     }
-    j += "}, \"overrides\": [";
-    for (std::size_t k = 0; k < run.overrides.size(); ++k) j += (k ? ", " : "") + json_string(run.overrides[k]);
-    j += fmt::format("]}}{}\n", i + 1 < runs.size() ? "," : "");
+    j["runs"].push_back({{"name", run.name},
+                         {"group", run.group},
+                         {"folder", "runs/" + run.name},
+                         {"status", status},
+                         {"wall_seconds", json_number(std::round(wall * 1000) / 1000)},
+                         {"values", values},
+                         {"overrides", run.overrides}});
   }
-  return j + "  ]\n}\n";
+  return json_text(j);
 }
 
 }  // namespace
@@ -484,60 +448,23 @@ std::vector<SweepOutcome> run_sweep(const std::string& case_file, const SweepOpt
   if (fs::exists(opt.out) && !fs::is_empty(opt.out) && !fs::exists(opt.out / "sweep.json"))
     throw OutputError(fmt::format("output folder '{}' exists and holds no sweep.json; choose another folder",
                                   opt.out.string()));
-  fs::create_directories(opt.out / "runs");
-  write_file_atomic(opt.out / "sweep.json", sweep_json(*spec, opt.quick, runs, {}, opt.sets));
-
+  std::vector<BatchRun> batch;
+  for (std::size_t i = 0; i < runs.size(); ++i) batch.push_back({runs[i].name, &cfgs[i]});
   std::vector<SweepOutcome> done;
-  const auto t0 = std::chrono::steady_clock::now();
-  double run_wall = 0;  // wall time of the runs that ran, s
-  std::size_t ran = 0;
-  auto say = [&](const std::string& s) {
-    if (opt.progress) opt.progress(s);
-  };
-  const std::string ids = fmt::format("{}", runs.size());
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const auto& r = runs[i];
-    const fs::path folder = opt.out / "runs" / r.name;
-    const std::string resolved = resolved_case_toml(cfgs[i]);
-    SweepOutcome o;
-    o.run = r;
-    o.before = run_folder_state(folder, resolved);
-    const bool finished = finished_state(o.before);
-    if (finished && !opt.force) {
-      const std::string js = read_text(folder / "summary.json");
-      o.status = summary_field(js, "status");
-      o.wall_seconds = std::atof(summary_field(js, "wall_seconds").c_str());
-      say(fmt::format("[{:>{}}/{}] {}: {} earlier, skipped", i + 1, ids.size(), runs.size(), r.name, o.status));
-    } else {
-      if (o.before != RunFolderState::Missing)
-        say(fmt::format("[{:>{}}/{}] {}: {} folder, running again", i + 1, ids.size(), runs.size(), r.name,
-                        name_of(o.before)));
-      else
-        say(fmt::format("[{:>{}}/{}] {}: running", i + 1, ids.size(), runs.size(), r.name));
-      RunOptions ro;
-      ro.out = folder;
-      ro.force = true;  // the folder is this run's own: a stopped or stale attempt
-      ro.progress = false;
-      ro.console_log = opt.console_log;
-      const RunSummary s = run_case(cfgs[i], ro);
-      o.ran = true;
-      o.status = s.status;
-      o.wall_seconds = s.wall_seconds;
-      run_wall += s.wall_seconds;
-      ++ran;
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      std::size_t left = 0;
-      for (std::size_t k = i + 1; k < runs.size(); ++k)
-        if (opt.force || !finished_state(run_folder_state(opt.out / "runs" / runs[k].name, resolved_case_toml(cfgs[k]))))
-          ++left;
-      // Estimated from the runs finished in this call: the remaining ones are alike.
-      say(fmt::format("[{:>{}}/{}] {}: {} in {:.1f} s; elapsed {}, about {} left for {} run{}", i + 1, ids.size(),
-                      runs.size(), r.name, s.status, s.wall_seconds, clock(elapsed),
-                      clock(run_wall / static_cast<double>(ran) * static_cast<double>(left)), left, left == 1 ? "" : "s"));
+  BatchOptions bo;
+  bo.runs = opt.out / "runs";
+  bo.force = opt.force;
+  bo.console_log = opt.console_log;
+  bo.progress = opt.progress;
+  bo.record = [&](const std::vector<BatchOutcome>& outcomes) {
+    done.clear();
+    for (std::size_t i = 0; i < outcomes.size(); ++i) {
+      const auto& b = outcomes[i];
+      done.push_back({runs[i], b.before, b.ran, b.status, b.wall_seconds});
     }
-    done.push_back(o);
     write_file_atomic(opt.out / "sweep.json", sweep_json(*spec, opt.quick, runs, done, opt.sets));
-  }
+  };
+  run_batch(batch, bo);
   return done;
 }
 

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "damsph/case/case_config.hpp"
+#include "damsph/solver/batch.hpp"
 #include "damsph/solver/run.hpp"
 
 namespace damsph {
@@ -79,17 +80,6 @@ std::optional<SweepSpec> read_sweep(const std::string& case_file);
 // get the same name.
 std::vector<SweepRun> expand_sweep(const SweepSpec& spec, bool quick);
 
-// State of a run folder against the resolved case it should hold.
-enum class RunFolderState {
-  Missing,     // no folder
-  Incomplete,  // no summary, or one saying "running" (a stopped run)
-  Stale,       // a finished run of another case (the case or its overrides changed)
-  Completed,
-  Unstable,    // finished early: the run went unstable
-};
-const char* name_of(RunFolderState s);
-RunFolderState run_folder_state(const std::filesystem::path& folder, const std::string& resolved_case);
-
 // The sweep's runs with each run's validated case (the case file with
 // [sweep.quick] overrides, then `sets`, then the run's own). Throws CaseError,
 // pointing at the [sweep] entry whose override is bad.
@@ -123,8 +113,8 @@ struct SweepOutcome {
 };
 
 // Validates every run (nothing is written if one is bad), then runs the
-// ones not yet completed into OUT/runs/<name>/, one at a time with all
-// threads, and keeps OUT/sweep.json current. Throws CaseError or OutputError.
+// ones not yet completed into OUT/runs/<name>/ (run_batch) and keeps
+// OUT/sweep.json current. Throws CaseError or OutputError.
 std::vector<SweepOutcome> run_sweep(const std::string& case_file, const SweepOptions& opt);
 
 }  // namespace damsph

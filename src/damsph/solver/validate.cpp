@@ -3,12 +3,12 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
-#include <chrono>
 #include <set>
 
 #include "damsph/io/files.hpp"
+#include "damsph/io/json.hpp"
+#include "damsph/solver/batch.hpp"
 #include "damsph/solver/run.hpp"
-#include "damsph/solver/sweep.hpp"
 
 namespace damsph {
 namespace fs = std::filesystem;
@@ -102,20 +102,23 @@ Suite read_suite(const fs::path& manifest) {
 namespace {
 std::string suite_json(const Suite& s, const SuiteOptions& opt, const std::vector<const SuiteRun*>& runs,
                        const std::vector<std::vector<std::string>>& sets, const std::vector<std::string>& status) {
-  std::string j = "{\n";
-  j += fmt::format("  \"suite\": {},\n  \"manifest\": {},\n  \"quick\": {},\n  \"runs\": [\n", json_string(s.name),
-                   json_string(s.file.string()), opt.quick);
+  Json j;
+  j["suite"] = s.name;
+  j["manifest"] = s.file.string();
+  j["quick"] = opt.quick;
+  j["runs"] = Json::array();
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const auto& r = *runs[i];
-    j += fmt::format("    {{\"name\": {}, \"case\": {}, \"dir\": {}, \"status\": {}, \"sets\": [", json_string(r.name),
-                     json_string(r.case_file.string()), json_string(("runs/" + r.name)), json_string(status[i]));
-    for (std::size_t k = 0; k < sets[i].size(); ++k) j += (k ? ", " : "") + json_string(sets[i][k]);
-    j += "], \"meta\": {";
-    for (std::size_t k = 0; k < r.meta.size(); ++k)
-      j += fmt::format("{}{}: {}", k ? ", " : "", json_string(r.meta[k].first), json_string(r.meta[k].second));
-    j += fmt::format("}}}}{}\n", i + 1 < runs.size() ? "," : "");
+    Json meta = Json::object();
+    for (const auto& [k, v] : r.meta) meta[k] = v;
+    j["runs"].push_back({{"name", r.name},
+                         {"case", r.case_file.string()},
+                         {"dir", "runs/" + r.name},
+                         {"status", status[i]},
+                         {"sets", sets[i]},
+                         {"meta", meta}});
   }
-  return j + "  ]\n}\n";
+  return json_text(j);
 }
 }  // namespace
 
@@ -134,40 +137,19 @@ std::vector<SuiteOutcome> run_suite(const Suite& suite, const SuiteOptions& opt)
     cases.push_back(read_case(r->case_file.string(), s));
     sets.push_back(std::move(s));
   }
-  std::error_code ec;
-  fs::create_directories(opt.out / "runs", ec);
-  if (ec) throw OutputError(fmt::format("cannot create '{}': {}", (opt.out / "runs").string(), ec.message()));
-  std::vector<std::string> status(runs.size(), "pending");
-  std::vector<SuiteOutcome> out;
-  const auto t0 = std::chrono::steady_clock::now();
-  auto say = [&](const std::string& s) {
-    if (opt.progress) opt.progress(s);
-  };
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const fs::path folder = opt.out / "runs" / runs[i]->name;
-    const auto state = run_folder_state(folder, resolved_case_toml(cases[i]));
-    SuiteOutcome o{runs[i]->name, "", 0};
-    if (!opt.force && (state == RunFolderState::Completed || state == RunFolderState::Unstable)) {
-      o.status = summary_field(read_text(folder / "summary.json"), "status");
-      say(fmt::format("[{}/{}] {}: {} earlier, skipped", i + 1, runs.size(), o.name, o.status));
-    } else {
-      say(fmt::format("[{}/{}] {}: running", i + 1, runs.size(), o.name));
-      write_file_atomic(opt.out / "suite.json", suite_json(suite, opt, runs, sets, status));
-      RunOptions ro;
-      ro.out = folder;
-      ro.force = true;  // the folder is this run's own
-      ro.progress = false;
-      const auto s = run_case(cases[i], ro);
-      o.status = s.status;
-      o.wall_seconds = s.wall_seconds;
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      say(fmt::format("[{}/{}] {}: {} in {:.0f} s ({:.0f} s so far)", i + 1, runs.size(), o.name, o.status,
-                      s.wall_seconds, el));
-    }
-    status[i] = o.status;
+  std::vector<BatchRun> batch;
+  for (std::size_t i = 0; i < runs.size(); ++i) batch.push_back({runs[i]->name, &cases[i]});
+  BatchOptions bo;
+  bo.runs = opt.out / "runs";
+  bo.force = opt.force;
+  bo.progress = opt.progress;
+  bo.record = [&](const std::vector<BatchOutcome>& done) {
+    std::vector<std::string> status(runs.size(), "pending");
+    for (std::size_t i = 0; i < done.size(); ++i) status[i] = done[i].status;
     write_file_atomic(opt.out / "suite.json", suite_json(suite, opt, runs, sets, status));
-    out.push_back(o);
-  }
+  };
+  std::vector<SuiteOutcome> out;
+  for (const auto& o : run_batch(batch, bo)) out.push_back({o.name, o.status, o.wall_seconds});
   return out;
 }
 

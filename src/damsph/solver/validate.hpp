@@ -56,12 +56,12 @@ struct SuiteOptions {
 
 struct SuiteOutcome {
   std::string name;
-  std::string status;  // "completed", "unstable" or "skipped-completed"
+  std::string status;  // "completed" or "unstable" (now or, for a skipped run, earlier)
   double wall_seconds = 0;
 };
 
 // Validates every run's case first (nothing is written if one is bad), then
-// runs what is not complete into OUT/runs/<name>/ and keeps OUT/suite.json
+// runs what is not complete into OUT/runs/<name>/ (run_batch) and keeps OUT/suite.json
 // (the runs, their overrides, meta and status) current for the report.
 std::vector<SuiteOutcome> run_suite(const Suite& suite, const SuiteOptions& opt);
 
