@@ -14,16 +14,8 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import damsph_frames as dfr  # noqa: E402
-from plot_run import ritter  # noqa: E402
-
-
-def read_profile(path):
-    with open(path) as f:
-        t = float(f.readline().split("=")[1].split()[0])
-        rows = list(csv.DictReader(f))
-    x = np.array([float(r["x"]) for r in rows])
-    h = np.array([float(r["depth"]) for r in rows])
-    return t, x, h
+from dam_break_refs import ritter  # noqa: E402
+from profile_errors import read_profile  # noqa: E402
 
 
 def main():

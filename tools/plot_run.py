@@ -15,15 +15,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import damsph_frames as dfr  # noqa: E402
-
-
-def ritter(x, t, x0, h0, g=9.81):
-    """Ritter (1892) dry-bed dam break: depth at x, t for a gate at x0."""
-    c0 = np.sqrt(g * h0)
-    h = np.where(x < x0 - c0 * t, h0, 0.0)
-    fan = (x >= x0 - c0 * t) & (x <= x0 + 2 * c0 * t)
-    h = np.where(fan, (2 * c0 - (x - x0) / max(t, 1e-12)) ** 2 / (9 * g), h)
-    return h
+from dam_break_refs import ritter  # noqa: E402
 
 
 def main():

@@ -34,6 +34,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import report_page as rp  # noqa: E402
 import sweep_stats as st  # noqa: E402
 
 
@@ -202,10 +203,7 @@ def page(res, sweeps):
     axes = sweeps[0]["axes"]
     rk, ck = res["rows"], res["columns"]
     labels = [s["label"] for s in sweeps]
-    h = ["<!doctype html><html><head><meta charset=utf-8><title>damsph sweep comparison</title><style>"
-         "body{font-family:sans-serif;max-width:80em;margin:1em auto}table{border-collapse:collapse;margin:0.5em 0}"
-         "td,th{border:1px solid #bbb;padding:2px 8px;text-align:right}.warn{color:#a00}</style></head><body>",
-         "<h1>F* at " + " and ".join(html.escape(x) for x in labels) + "</h1>",
+    h = ["<h1>F* at " + " and ".join(html.escape(x) for x in labels) + "</h1>",
          "<p>Each cell: F* of every sweep (" + ", then ".join(html.escape(x) for x in labels) +
          "), then the change from the first to the last. The mean |F* − study| is over the cells the study gives.</p>"]
     bad = [s for s in sweeps if not s["complete"]]
@@ -220,8 +218,8 @@ def page(res, sweeps):
     if "smoothed" in res:
         h += measure_html(res["smoothed"], f"F* of the peak of the {1000 * res['smoothed']['window_s']:g} ms "
                                            "running mean", *args)
-    h.append("<p><img src='compare_fstar.png' alt='F* of the last sweep against the first'></p></body></html>")
-    return "\n".join(h)
+    h.append("<p><img src='compare_fstar.png' alt='F* of the last sweep against the first'></p>")
+    return rp.page("damsph sweep comparison", h)
 
 
 def plot(png, res, sweeps):

@@ -22,6 +22,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import report_page as rp  # noqa: E402
 import sweep_stats as st  # noqa: E402
 
 FSTAR_LABEL = "F* = F_max / F_single,max (-)"
@@ -385,12 +386,7 @@ def main():
     summary["notes"] = notes
     with open(os.path.join(out, "summary.json"), "w") as f:
         json.dump(finite_or_null(summary), f, indent=1, allow_nan=False)
-    page = ["<!doctype html><html><head><meta charset=utf-8><title>damsph sweep</title><style>"
-            "body{font-family:sans-serif;max-width:75em;margin:1em auto}table{border-collapse:collapse;margin:0.5em 0}"
-            "td,th{border:1px solid #bbb;padding:2px 8px;text-align:right}.warn{color:#a00}"
-            ".pair{display:flex;gap:3em;align-items:flex-start}"
-            "</style></head><body>",
-            f"<h1>Sweep of {html.escape(os.path.basename(sweep['case_file']))}"
+    page = [f"<h1>Sweep of {html.escape(os.path.basename(sweep['case_file']))}"
             f"{' (quick)' if sweep['quick'] else ''}</h1>",
             f"<p>Peak force: {peak_name} on each obstacle. F* is the peak over the peak on the single obstacle "
             "of the reference run; σ is the population standard deviation of a row (over the columns) or a "
@@ -417,9 +413,9 @@ def main():
                         "chain works. Its F* are not converged; compare the study with the full sweep.</p>")
     page += body
     page.append("<h2>Runs</h2><table><tr><th>run</th><th>status</th><th>wall (s)</th><th>peak force</th></tr>"
-                + "".join(run_rows) + "</table></body></html>")
-    with open(os.path.join(out, "report.html"), "w") as f:
-        f.write("\n".join(page))
+                + "".join(run_rows) + "</table>")
+    rp.write_page(os.path.join(out, "report.html"), "damsph sweep", page,
+                  ".pair{display:flex;gap:3em;align-items:flex-start}")
     if verdict:
         print(verdict["sentence"])
     if problems:

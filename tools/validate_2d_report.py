@@ -42,6 +42,7 @@ TOOLS = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, TOOLS)
 import dam_break_refs as refs  # noqa: E402
 import profile_errors as pe  # noqa: E402
+import report_page as rp  # noqa: E402
 
 STUDY_ERRORS = os.path.join(TOOLS, "..", "data", "study", "study_errors_2d.csv")
 PROFILE_TIMES = [0.25, 0.5, 0.75, 1.0]   # s, the profiles compared in the report
@@ -620,11 +621,7 @@ def main():
             t[12])) + "</tr>")
     defs = summary["error_definition"]
     prob = "".join(f"<li>{html.escape(p)}</li>" for p in problems) or "<li>none</li>"
-    doc = f"""<!doctype html>
-<html><head><meta charset="utf-8"><title>damsph validate 2d</title>
-<style>body{{font-family:sans-serif;max-width:1200px;margin:auto}} table{{border-collapse:collapse;font-size:13px}}
-td,th{{border:1px solid #aaa;padding:3px 6px}} figure{{margin:1em 0}}</style></head><body>
-<h1>2D validation of the reference study's runs{' (quick tier)' if suite.get('quick') else ''}</h1>
+    doc = f"""<h1>2D validation of the reference study's runs{' (quick tier)' if suite.get('quick') else ''}</h1>
 <p>Suite <code>{html.escape(str(suite.get('suite')))}</code>, manifest <code>{html.escape(str(suite.get('manifest')))}</code>.
 {'Quick tier: run 1a at the study&#39;s spacing and coarser, the other runs coarser than the study&#39;s, so their errors are larger than at its resolution. ' if suite.get('quick') else ''}</p>
 <h2>What is compared</h2>
@@ -653,11 +650,9 @@ is wetter than 1 % of its highest depth.</li>
 <table>{head}{''.join(rows)}</table>
 <h2>Problems</h2><ul>{prob}</ul>
 <h2>Plots</h2>
-{''.join(html_parts)}
-</body></html>
-"""
-    with open(os.path.join(out, "report.html"), "w") as f:
-        f.write(doc)
+{''.join(html_parts)}"""
+    rp.write_page(os.path.join(out, "report.html"), "damsph validate 2d", [doc],
+                  "table{font-size:13px}td,th{text-align:left}")
     for p in problems:
         print("validate_2d_report: " + p, file=sys.stderr)
     return 1 if problems else 0

@@ -28,6 +28,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import report_page as rp  # noqa: E402
 import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
@@ -361,8 +362,7 @@ def main(out):
     table.append("<tr><td>reference study (SPHysics)</td><td>square</td><td>study</td><td>0.0225</td><td></td>"
                  "<td>above the experiment</td><td>≈ 0.35</td><td></td><td></td><td></td><td></td><td></td>"
                  "<td></td><td></td></tr></table>")
-    html = ["<!doctype html><html><head><meta charset='utf-8'><title>damsph validate 3d</title></head><body>",
-            "<h1>damsph validate 3d: dam break against a column (Yeh &amp; Petroff)</h1>",
+    html = ["<h1>damsph validate 3d: dam break against a column (Yeh &amp; Petroff)</h1>",
             f"<p>Tier: {'quick (coarse spacings)' if suite.get('quick') else 'full'}. "
             f"Peak: the largest streamwise force after a {SMOOTH} s moving average; RMS: against the experiment "
             f"binned on 0.01 s over {RMS_WINDOW[0]}–{RMS_WINDOW[1]} s. The experiment's force is that of the "
@@ -373,9 +373,7 @@ def main(out):
         html.append("<h2>Problems</h2><ul>" + "".join(f"<li>{p}</li>" for p in problems) + "</ul>")
     for p in pngs:
         html.append(f"<h3>{p}</h3><img src='{p}' style='max-width:100%'>")
-    html.append("</body></html>")
-    with open(os.path.join(out, "report.html"), "w") as f:
-        f.write("\n".join(html))
+    rp.write_page(os.path.join(out, "report.html"), "damsph validate 3d", html)
     print(f"validate 3d report: {len(rows)} runs, {len(problems)} problems")
     for r in rows:
         if "peak_N" in r:
