@@ -35,6 +35,7 @@ add_library(damsph_core
   src/damsph/output/water_level.cpp
   src/damsph/solver/batch.cpp
   src/damsph/solver/floating.cpp
+  src/damsph/solver/manifest.cpp
   src/damsph/solver/simulation.cpp
   src/damsph/solver/run.cpp
   src/damsph/solver/study.cpp
@@ -52,7 +53,8 @@ if(DAMSPH_NATIVE)
   target_compile_options(damsph_core PUBLIC -march=native)
 endif()
 if(DAMSPH_SANITIZE)
-  target_compile_options(damsph_core PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer)
+  # Undefined behaviour stops the program (a failed test), not only a message.
+  target_compile_options(damsph_core PUBLIC -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_link_options(damsph_core PUBLIC -fsanitize=address,undefined)
 endif()
 

@@ -8,6 +8,7 @@
 
 #include "damsph/io/files.hpp"
 #include "damsph/io/json.hpp"
+#include "damsph/solver/manifest.hpp"
 
 namespace damsph {
 
@@ -15,8 +16,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-int line_of(const toml::key& k) { return static_cast<int>(k.source().begin.line); }
-int line_of(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
+using manifest::line_of;
+using manifest::read_string;
 
 // TOML text of a value; floats in their shortest form (0.03, not
 // 0.029999999999999999), still written as floats.
@@ -99,21 +100,9 @@ std::vector<SweepValue> value_list(const std::string& file, int line, const std:
   return out;
 }
 
-std::string read_string(const std::string& file, const toml::table& t, const std::string& prefix, const std::string& k,
-                        const std::string& def) {
-  const toml::node* n = t.get(k);
-  if (!n) return def;
-  auto s = n->as_string();
-  if (!s) throw CaseError(file, line_of(*n), prefix + "." + k, "expected a string");
-  return s->get();
-}
-
 void allow_only(const std::string& file, const toml::table& t, const std::string& prefix,
                 const std::vector<std::string>& allowed) {
-  for (const auto& [k, n] : t)
-    if (std::find(allowed.begin(), allowed.end(), std::string(k.str())) == allowed.end())
-      throw CaseError(file, line_of(k), prefix + "." + std::string(k.str()),
-                      "unknown key (see docs/case-file.md, [sweep])");
+  manifest::allow_only(file, t, prefix, allowed, "see docs/case-file.md, [sweep]");
 }
 
 // An override's value text for one axis value.
@@ -129,13 +118,7 @@ Json json_value(const SweepValue& v) { return v.number ? json_number(*v.number) 
 }  // namespace
 
 std::optional<SweepSpec> read_sweep(const std::string& case_file) {
-  toml::table root;
-  try {
-    root = toml::parse_file(case_file);
-  } catch (const toml::parse_error& e) {
-    throw CaseError(case_file, static_cast<int>(e.source().begin.line), "",
-                    fmt::format("TOML syntax error: {}", e.description()));
-  }
+  const toml::table root = manifest::parse_file(case_file);
   const toml::node* sn = root.get("sweep");
   if (!sn) return std::nullopt;
   const auto* st = sn->as_table();

@@ -7,6 +7,7 @@
 
 #include "damsph/io/files.hpp"
 #include "damsph/io/json.hpp"
+#include "damsph/solver/manifest.hpp"
 #include "damsph/solver/batch.hpp"
 #include "damsph/solver/run.hpp"
 
@@ -14,7 +15,7 @@ namespace damsph {
 namespace fs = std::filesystem;
 
 namespace {
-int line_of(const toml::node& n) { return std::max(1, static_cast<int>(n.source().begin.line)); }
+using manifest::line_of;
 
 std::vector<std::string> string_list(const std::string& F, const toml::table& t, const std::string& where,
                                      const char* key) {
@@ -36,22 +37,16 @@ std::vector<std::string> string_list(const std::string& F, const toml::table& t,
 Suite read_suite(const fs::path& manifest) {
   const std::string F = manifest.string();
   if (!fs::exists(manifest)) throw CaseError(F, 0, "", "no such suite manifest");
-  toml::table root;
-  try {
-    root = toml::parse_file(F);
-  } catch (const toml::parse_error& e) {
-    throw CaseError(F, static_cast<int>(e.source().begin.line), "", std::string(e.description()));
-  }
+  const toml::table root = manifest::parse_file(F);
   Suite s;
   s.file = fs::absolute(manifest).lexically_normal();
-  for (const auto& [k, v] : root)
-    if (k.str() != "suite" && k.str() != "run")
-      throw CaseError(F, line_of(v), std::string(k.str()), "unknown key (expected [suite] and [[run]])");
+  manifest::allow_only(F, root, "", {"suite", "run"}, "expected [suite] and [[run]]");
   const auto* st = root.get_as<toml::table>("suite");
   if (!st) throw CaseError(F, 1, "suite", "required section [suite] is missing");
-  s.name = st->get_as<std::string>("name") ? st->get_as<std::string>("name")->get() : "";
+  manifest::allow_only(F, *st, "suite", {"name", "report"});
+  s.name = manifest::read_string(F, *st, "suite", "name", "");
   if (s.name.empty()) throw CaseError(F, line_of(*st), "suite.name", "required, a non-empty string");
-  if (const auto* r = st->get_as<std::string>("report")) s.report = r->get();
+  s.report = manifest::read_string(F, *st, "suite", "report", "");
   const auto* runs = root.get_as<toml::array>("run");
   if (!runs || runs->empty()) throw CaseError(F, line_of(*st), "run", "no [[run]] entries");
   std::set<std::string> names;
@@ -61,11 +56,7 @@ Suite read_suite(const fs::path& manifest) {
     if (!t) throw CaseError(F, line_of((*runs)[i]), where, "expected a table");
     SuiteRun r;
     r.line = line_of(*t);
-    for (const auto& [k, v] : *t) {
-      const std::string key(k.str());
-      if (key != "name" && key != "case" && key != "set" && key != "quick" && key != "quick_set" && key != "meta")
-        throw CaseError(F, line_of(v), where + "." + key, "unknown key");
-    }
+    manifest::allow_only(F, *t, where, {"name", "case", "set", "quick", "quick_set", "meta"});
     const auto* nm = t->get_as<std::string>("name");
     if (!nm || nm->get().empty() || nm->get().find_first_of("/\\ ") != std::string::npos)
       throw CaseError(F, r.line, where + ".name", "required, a name without slashes or spaces");
