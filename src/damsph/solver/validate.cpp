@@ -7,8 +7,8 @@
 
 #include "damsph/io/files.hpp"
 #include "damsph/io/json.hpp"
-#include "damsph/solver/manifest.hpp"
 #include "damsph/solver/batch.hpp"
+#include "damsph/solver/manifest.hpp"
 #include "damsph/solver/run.hpp"
 
 namespace damsph {
