@@ -418,6 +418,40 @@ def nan_to_none(o):
     return o
 
 
+MIN_WET_BED_ROWS = 2  # particle rows below which a wet bed is not resolved
+
+
+def comparison_warnings(runs):
+    """What makes a comparison say little, one sentence each: two runs of one
+    resolution series at the same dx (an override such as `--set
+    particles.dx=...` made them equal, so the series compares a run with
+    itself), and a wet bed thinner than MIN_WET_BED_ROWS particle rows."""
+    warnings = []
+    series = {}
+    for r in runs:
+        if r["case"] and r["meta"].get("series"):
+            series.setdefault(r["meta"]["series"], []).append(r)
+    for name, rs in sorted(series.items()):
+        by_dx = {}
+        for r in rs:
+            by_dx.setdefault(dx_of(r), []).append(r["name"])
+        for dx, names in sorted(by_dx.items()):
+            if len(names) > 1:
+                warnings.append(f"series {name}: {', '.join(names)} all have dx = {dx:g} m (an override made "
+                                "the spacings equal?): comparing them compares a run with itself, and the "
+                                "errors against dx show no convergence")
+    for r in runs:
+        if not r["case"]:
+            continue
+        depth = (r["case"].get("wet_bed") or {}).get("depth", 0.0) or 0.0
+        dx = dx_of(r)
+        if depth > 0 and dx > 0 and depth / dx < MIN_WET_BED_ROWS - 1e-9:
+            warnings.append(f"{r['name']}: the wet bed ({depth:g} m) is {depth / dx:.2g} particle rows at "
+                            f"dx = {dx:g} m, fewer than {MIN_WET_BED_ROWS}: the spacing cannot resolve it, so "
+                            "its comparison with Stoker's solution says little")
+    return warnings
+
+
 def main():
     if len(sys.argv) != 2:
         print("usage: validate_2d_report.py DIR", file=sys.stderr)
@@ -441,7 +475,7 @@ def main():
                    "free_surface": "first crossing of the kernel-interpolated fluid fraction 0.5 going up from the "
                                    "bed (src/damsph/output/water_level.hpp)"},
                "runs": {}, "convergence": {}, "fronts": {}, "between_resolutions": {}, "study": study, "plots": [],
-               "problems": problems}
+               "problems": problems, "warnings": comparison_warnings(runs)}
     html_parts = []
 
     def add_png(name, caption):
@@ -621,6 +655,7 @@ def main():
             t[12])) + "</tr>")
     defs = summary["error_definition"]
     prob = "".join(f"<li>{html.escape(p)}</li>" for p in problems) or "<li>none</li>"
+    warn = "".join(f"<li class=warn>{html.escape(w)}</li>" for w in summary["warnings"]) or "<li>none</li>"
     doc = f"""<h1>2D validation of the reference study's runs{' (quick tier)' if suite.get('quick') else ''}</h1>
 <p>Suite <code>{html.escape(str(suite.get('suite')))}</code>, manifest <code>{html.escape(str(suite.get('manifest')))}</code>.
 {'Quick tier: run 1a at the study&#39;s spacing and coarser, the other runs coarser than the study&#39;s, so their errors are larger than at its resolution. ' if suite.get('quick') else ''}</p>
@@ -649,10 +684,13 @@ is wetter than 1 % of its highest depth.</li>
 <h2>Error table</h2>
 <table>{head}{''.join(rows)}</table>
 <h2>Problems</h2><ul>{prob}</ul>
+<h2>Comparisons that say little</h2><ul>{warn}</ul>
 <h2>Plots</h2>
 {''.join(html_parts)}"""
     rp.write_page(os.path.join(out, "report.html"), "damsph validate 2d", [doc],
                   "table{font-size:13px}td,th{text-align:left}")
+    for w in summary["warnings"]:
+        print("validate_2d_report: warning: " + w, file=sys.stderr)
     for p in problems:
         print("validate_2d_report: " + p, file=sys.stderr)
     return 1 if problems else 0

@@ -103,4 +103,21 @@ check("3.5" in html, "the study's error for run 1a is in the report")
 xs = np.concatenate([np.arange(0.0025, 0.30, 0.005), [0.5]])
 check(abs(rep.front_position(xs, 0.0, 0.01) - 0.30) < 1e-9, "the front ignores a droplet ahead of it")
 check(abs(rep.front_position(xs[:-1], 0.0, 0.01) - 0.30) < 1e-9, "the front without the droplet")
+check(s["warnings"] == [], f"one run at one spacing: nothing flagged ({s['warnings']})")
+
+
+# Flags: a series whose spacings an override made equal, and a wet bed under two particle rows.
+def fake(name, dx, series, depth=0.0):
+    return {"name": name, "meta": {"series": series},
+            "case": {"particles": {"dx": dx}, "wet_bed": {"depth": depth}}}
+
+
+w = rep.comparison_warnings([fake("run1a", 0.01, "run1a"), fake("run1a_coarse", 0.01, "run1a"),
+                             fake("run1a_fine", 0.005, "run1a")])
+check(len(w) == 1 and "run1a, run1a_coarse" in w[0] and "itself" in w[0],
+      f"two runs of a series at one dx are flagged as a run compared with itself ({w})")
+w = rep.comparison_warnings([fake("run1b", 0.0125, "run1b", 0.025), fake("run1b_coarse", 0.025, "run1b", 0.025)])
+check(len(w) == 1 and w[0].startswith("run1b_coarse:") and "cannot resolve" in w[0],
+      f"a 0.025 m wet bed at dx 0.025 (one row) is flagged, at dx 0.0125 (two rows) not ({w})")
+check(rep.comparison_warnings([fake("dry", 0.05, "", 0.0)]) == [], "a dry bed at any spacing is not flagged")
 sys.exit(1 if failures else 0)
