@@ -446,7 +446,9 @@ def comparison_warnings(runs):
         depth = (r["case"].get("wet_bed") or {}).get("depth", 0.0) or 0.0
         dx = dx_of(r)
         if depth > 0 and dx > 0 and depth / dx < MIN_WET_BED_ROWS - 1e-9:
-            warnings.append(f"{r['name']}: the wet bed ({depth:g} m) is {depth / dx:.2g} particle rows at "
+            rows = depth / dx
+            plural = "" if rows == 1 else "s"
+            warnings.append(f"{r['name']}: the wet bed ({depth:g} m) is {rows:.2g} particle row{plural} at "
                             f"dx = {dx:g} m, fewer than {MIN_WET_BED_ROWS}: the spacing cannot resolve it, so "
                             "its comparison with Stoker's solution says little")
     return warnings
