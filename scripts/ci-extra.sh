@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# CI checks beyond the test tiers (called by .ci/run after them):
+#  1. AddressSanitizer + UBSan: the unit tests and the regression tests that
+#     fit CI's time, in build-asan/ (DAMSPH_SANITIZE=ON, only the targets needed).
+#  2. libFuzzer (clang only): the case reader and the STL reader, each for
+#     FUZZ_SECONDS (default 60) from the seed corpus in fuzz/corpus/, in build-fuzz/.
+# Each step prints its wall time. A finding stops the script with its input
+# saved under build-fuzz/findings/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+fuzz_seconds=${FUZZ_SECONDS:-60}
+# The regression tests under the sanitizers: all but the long end-to-end runs
+# (every shipped case, the 2D study cases, determinism across thread counts,
+# the energy budgets), which run in the plain build.
+asan_regression_filter=${ASAN_REGRESSION_FILTER:-'Cli.*:Sweep.*:ValidateSuite.*:Version.*:Install.*:Forces.*:Floating.*:MovingObstacle.*'}
+
+# The Debian packages (and the plain build of damsph that test.sh reuses).
+bash scripts/setup.sh damsph
+
+step() { echo; echo "=== ci-extra: $* ==="; }
+timed() {
+  local t0=$SECONDS
+  "$@"
+  echo "--- took $((SECONDS - t0)) s: $*"
+}
+
+step "AddressSanitizer + UBSan build (build-asan)"
+timed cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDAMSPH_SANITIZE=ON \
+  -DDAMSPH_BUILD_BENCH=OFF ${DAMSPH_CMAKE_ARGS:-}
+timed cmake --build build-asan --target damsph unit_tests regression_tests
+# Leaks are reported too; UBSan stops at the first finding (-fno-sanitize-recover).
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0:halt_on_error=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+step "unit tests under ASan + UBSan"
+timed build-asan/tests/unit_tests --gtest_brief=1
+step "regression tests under ASan + UBSan ($asan_regression_filter)"
+timed build-asan/tests/regression_tests --gtest_brief=1 --gtest_filter="$asan_regression_filter"
+
+if ! command -v clang++ > /dev/null; then
+  echo "ci-extra: clang++ not found, fuzzing skipped (apt-get install clang libomp-dev)" >&2
+  exit 1
+fi
+step "libFuzzer build (clang, build-fuzz)"
+timed cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+  -DDAMSPH_FUZZ=ON -DDAMSPH_SANITIZE=ON -DDAMSPH_BUILD_TESTS=OFF -DDAMSPH_BUILD_BENCH=OFF ${DAMSPH_CMAKE_ARGS:-}
+timed cmake --build build-fuzz --target fuzz_case_reader fuzz_stl_reader
+mkdir -p build-fuzz/findings
+for target in case_reader stl_reader; do
+  corpus=fuzz/corpus/${target%_reader}
+  work=build-fuzz/corpus-$target  # new inputs go here, the shipped seeds stay as they are
+  mkdir -p "$work"
+  step "fuzz_$target for $fuzz_seconds s (seeds: $corpus)"
+  # -detect_leaks=0: read_case may keep small static tables; leaks are the sanitizer step's job.
+  timed build-fuzz/fuzz/fuzz_$target -max_total_time="$fuzz_seconds" -detect_leaks=0 -print_final_stats=1 \
+    -artifact_prefix=build-fuzz/findings/$target- "$work" "$corpus" 2>&1 | grep -E "^(#[0-9]+ +DONE|stat::|==|SUMMARY|---|INFO: seed|.*ERROR)" || true
+  if compgen -G "build-fuzz/findings/$target-*" > /dev/null; then
+    echo "ci-extra: fuzz_$target found a crash: $(ls build-fuzz/findings/$target-*)" >&2
+    exit 1
+  fi
+done
+echo; echo "ci-extra: sanitizers and fuzzing passed"
