@@ -50,11 +50,17 @@ for target in case_reader stl_reader; do
   work=build-fuzz/corpus-$target  # new inputs go here, the shipped seeds stay as they are
   mkdir -p "$work"
   step "fuzz_$target for $fuzz_seconds s (seeds: $corpus)"
-  # -detect_leaks=0: read_case may keep small static tables; leaks are the sanitizer step's job.
-  timed build-fuzz/fuzz/fuzz_$target -max_total_time="$fuzz_seconds" -detect_leaks=0 -print_final_stats=1 \
-    -artifact_prefix=build-fuzz/findings/$target- "$work" "$corpus" 2>&1 | grep -E "^(#[0-9]+ +DONE|stat::|==|SUMMARY|---|INFO: seed|.*ERROR)" || true
-  if compgen -G "build-fuzz/findings/$target-*" > /dev/null; then
-    echo "ci-extra: fuzz_$target found a crash: $(ls build-fuzz/findings/$target-*)" >&2
+  log=build-fuzz/fuzz_$target.log
+  # Leaks are the sanitizer step's job: here a leak would stop the run far from its input.
+  t0=$SECONDS
+  rc=0
+  build-fuzz/fuzz/fuzz_$target -max_total_time="$fuzz_seconds" -detect_leaks=0 -print_final_stats=1 \
+    -artifact_prefix=build-fuzz/findings/$target- "$work" "$corpus" > "$log" 2>&1 || rc=$?
+  grep -E "DONE|stat::number_of_executed_units|stat::average_exec_per_sec|ERROR|SUMMARY" "$log" || true
+  echo "--- took $((SECONDS - t0)) s: fuzz_$target (log: $log)"
+  if [ $rc -ne 0 ] || compgen -G "build-fuzz/findings/$target-*" > /dev/null; then
+    tail -40 "$log" >&2
+    echo "ci-extra: fuzz_$target failed (exit $rc); inputs: $(ls build-fuzz/findings/$target-* 2>/dev/null)" >&2
     exit 1
   fi
 done
