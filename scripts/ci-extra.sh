@@ -5,7 +5,9 @@
 #  2. libFuzzer (clang only): the case reader and the STL reader, each for
 #     FUZZ_SECONDS (default 60) from the seed corpus in fuzz/corpus/, in build-fuzz/.
 # Each step prints its wall time. A finding stops the script with its input
-# saved under build-fuzz/findings/.
+# saved under build-fuzz/findings/. Measured on a 2-core machine shared with
+# other builds: unit tests 41 s and the regression filter below 130 s under
+# the sanitizers; each fuzz target 60 s (+ a few s to load the corpus).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 fuzz_seconds=${FUZZ_SECONDS:-60}
