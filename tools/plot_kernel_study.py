@@ -14,10 +14,8 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import damsph_frames as dfr  # noqa: E402
-from plot_run import ritter  # noqa: E402
-
-
-from profile_errors import read_profile  # noqa: E402  (t, x, depth) of a profile CSV
+from dam_break_refs import ritter  # noqa: E402
+from profile_errors import read_profile  # noqa: E402
 
 
 def main():

@@ -29,13 +29,7 @@
 #include "damsph/output/writers.hpp"
 #include "damsph/solver/simulation.hpp"
 
-#ifndef DAMSPH_VERSION
-#define DAMSPH_VERSION "0.0.0"
-#endif
-
 namespace damsph {
-
-std::string damsph_version() { return DAMSPH_VERSION; }
 
 namespace {
 
@@ -279,7 +273,7 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
     log.info("damsph {} resuming case '{}' from {} (t = {:.6g} s, step {}) to t = {} s, {} threads",
              damsph_version(), c.name, s.checkpoint, sim.time(), sim.steps(), c.time.end, s.threads);
   } else {
-    log.info("damsph {} case '{}' ({}D): {} fluid + {} boundary particles, dx = {} m, h = {} m, c0 = {:.4g} m/s, "
+    log.info("damsph {} case '{}' ({}D): {} fluid + {} boundary particles, dx = {} m, h = {:.15g} m, c0 = {:.4g} m/s, "
              "{} threads",
              damsph_version(), c.name, Dim, st.e0.fluid, st.e0.boundary, c.particles.dx, c.h, c.physics.c0, s.threads);
   }

@@ -3,18 +3,19 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
-#include <chrono>
 #include <set>
 
 #include "damsph/io/files.hpp"
+#include "damsph/io/json.hpp"
+#include "damsph/solver/batch.hpp"
+#include "damsph/solver/manifest.hpp"
 #include "damsph/solver/run.hpp"
-#include "damsph/solver/sweep.hpp"
 
 namespace damsph {
 namespace fs = std::filesystem;
 
 namespace {
-int line_of(const toml::node& n) { return std::max(1, static_cast<int>(n.source().begin.line)); }
+using manifest::line_of;
 
 std::vector<std::string> string_list(const std::string& F, const toml::table& t, const std::string& where,
                                      const char* key) {
@@ -36,22 +37,16 @@ std::vector<std::string> string_list(const std::string& F, const toml::table& t,
 Suite read_suite(const fs::path& manifest) {
   const std::string F = manifest.string();
   if (!fs::exists(manifest)) throw CaseError(F, 0, "", "no such suite manifest");
-  toml::table root;
-  try {
-    root = toml::parse_file(F);
-  } catch (const toml::parse_error& e) {
-    throw CaseError(F, static_cast<int>(e.source().begin.line), "", std::string(e.description()));
-  }
+  const toml::table root = manifest::parse_file(F);
   Suite s;
   s.file = fs::absolute(manifest).lexically_normal();
-  for (const auto& [k, v] : root)
-    if (k.str() != "suite" && k.str() != "run")
-      throw CaseError(F, line_of(v), std::string(k.str()), "unknown key (expected [suite] and [[run]])");
+  manifest::allow_only(F, root, "", {"suite", "run"}, "expected [suite] and [[run]]");
   const auto* st = root.get_as<toml::table>("suite");
   if (!st) throw CaseError(F, 1, "suite", "required section [suite] is missing");
-  s.name = st->get_as<std::string>("name") ? st->get_as<std::string>("name")->get() : "";
+  manifest::allow_only(F, *st, "suite", {"name", "report"});
+  s.name = manifest::read_string(F, *st, "suite", "name", "");
   if (s.name.empty()) throw CaseError(F, line_of(*st), "suite.name", "required, a non-empty string");
-  if (const auto* r = st->get_as<std::string>("report")) s.report = r->get();
+  s.report = manifest::read_string(F, *st, "suite", "report", "");
   const auto* runs = root.get_as<toml::array>("run");
   if (!runs || runs->empty()) throw CaseError(F, line_of(*st), "run", "no [[run]] entries");
   std::set<std::string> names;
@@ -61,11 +56,7 @@ Suite read_suite(const fs::path& manifest) {
     if (!t) throw CaseError(F, line_of((*runs)[i]), where, "expected a table");
     SuiteRun r;
     r.line = line_of(*t);
-    for (const auto& [k, v] : *t) {
-      const std::string key(k.str());
-      if (key != "name" && key != "case" && key != "set" && key != "quick" && key != "quick_set" && key != "meta")
-        throw CaseError(F, line_of(v), where + "." + key, "unknown key");
-    }
+    manifest::allow_only(F, *t, where, {"name", "case", "set", "quick", "quick_set", "meta"});
     const auto* nm = t->get_as<std::string>("name");
     if (!nm || nm->get().empty() || nm->get().find_first_of("/\\ ") != std::string::npos)
       throw CaseError(F, r.line, where + ".name", "required, a name without slashes or spaces");
@@ -102,20 +93,23 @@ Suite read_suite(const fs::path& manifest) {
 namespace {
 std::string suite_json(const Suite& s, const SuiteOptions& opt, const std::vector<const SuiteRun*>& runs,
                        const std::vector<std::vector<std::string>>& sets, const std::vector<std::string>& status) {
-  std::string j = "{\n";
-  j += fmt::format("  \"suite\": {},\n  \"manifest\": {},\n  \"quick\": {},\n  \"runs\": [\n", json_string(s.name),
-                   json_string(s.file.string()), opt.quick);
+  Json j;
+  j["suite"] = s.name;
+  j["manifest"] = s.file.string();
+  j["quick"] = opt.quick;
+  j["runs"] = Json::array();
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const auto& r = *runs[i];
-    j += fmt::format("    {{\"name\": {}, \"case\": {}, \"dir\": {}, \"status\": {}, \"sets\": [", json_string(r.name),
-                     json_string(r.case_file.string()), json_string(("runs/" + r.name)), json_string(status[i]));
-    for (std::size_t k = 0; k < sets[i].size(); ++k) j += (k ? ", " : "") + json_string(sets[i][k]);
-    j += "], \"meta\": {";
-    for (std::size_t k = 0; k < r.meta.size(); ++k)
-      j += fmt::format("{}{}: {}", k ? ", " : "", json_string(r.meta[k].first), json_string(r.meta[k].second));
-    j += fmt::format("}}}}{}\n", i + 1 < runs.size() ? "," : "");
+    Json meta = Json::object();
+    for (const auto& [k, v] : r.meta) meta[k] = v;
+    j["runs"].push_back({{"name", r.name},
+                         {"case", r.case_file.string()},
+                         {"dir", "runs/" + r.name},
+                         {"status", status[i]},
+                         {"sets", sets[i]},
+                         {"meta", meta}});
   }
-  return j + "  ]\n}\n";
+  return json_text(j);
 }
 }  // namespace
 
@@ -134,40 +128,19 @@ std::vector<SuiteOutcome> run_suite(const Suite& suite, const SuiteOptions& opt)
     cases.push_back(read_case(r->case_file.string(), s));
     sets.push_back(std::move(s));
   }
-  std::error_code ec;
-  fs::create_directories(opt.out / "runs", ec);
-  if (ec) throw OutputError(fmt::format("cannot create '{}': {}", (opt.out / "runs").string(), ec.message()));
-  std::vector<std::string> status(runs.size(), "pending");
-  std::vector<SuiteOutcome> out;
-  const auto t0 = std::chrono::steady_clock::now();
-  auto say = [&](const std::string& s) {
-    if (opt.progress) opt.progress(s);
-  };
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const fs::path folder = opt.out / "runs" / runs[i]->name;
-    const auto state = run_folder_state(folder, resolved_case_toml(cases[i]));
-    SuiteOutcome o{runs[i]->name, "", 0};
-    if (!opt.force && (state == RunFolderState::Completed || state == RunFolderState::Unstable)) {
-      o.status = summary_field(read_text(folder / "summary.json"), "status");
-      say(fmt::format("[{}/{}] {}: {} earlier, skipped", i + 1, runs.size(), o.name, o.status));
-    } else {
-      say(fmt::format("[{}/{}] {}: running", i + 1, runs.size(), o.name));
-      write_file_atomic(opt.out / "suite.json", suite_json(suite, opt, runs, sets, status));
-      RunOptions ro;
-      ro.out = folder;
-      ro.force = true;  // the folder is this run's own
-      ro.progress = false;
-      const auto s = run_case(cases[i], ro);
-      o.status = s.status;
-      o.wall_seconds = s.wall_seconds;
-      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      say(fmt::format("[{}/{}] {}: {} in {:.0f} s ({:.0f} s so far)", i + 1, runs.size(), o.name, o.status,
-                      s.wall_seconds, el));
-    }
-    status[i] = o.status;
+  std::vector<BatchRun> batch;
+  for (std::size_t i = 0; i < runs.size(); ++i) batch.push_back({runs[i]->name, &cases[i]});
+  BatchOptions bo;
+  bo.runs = opt.out / "runs";
+  bo.force = opt.force;
+  bo.progress = opt.progress;
+  bo.record = [&](const std::vector<BatchOutcome>& done) {
+    std::vector<std::string> status(runs.size(), "pending");
+    for (std::size_t i = 0; i < done.size(); ++i) status[i] = done[i].status;
     write_file_atomic(opt.out / "suite.json", suite_json(suite, opt, runs, sets, status));
-    out.push_back(o);
-  }
+  };
+  std::vector<SuiteOutcome> out;
+  for (const auto& o : run_batch(batch, bo)) out.push_back({o.name, o.status, o.wall_seconds});
   return out;
 }
 
