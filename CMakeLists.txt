@@ -28,8 +28,10 @@ add_library(damsph_core
   src/damsph/io/vtu.cpp
   src/damsph/output/water_level.cpp
   src/damsph/solver/floating.cpp
+  src/damsph/solver/memory.cpp
   src/damsph/solver/simulation.cpp
   src/damsph/solver/run.cpp
+  src/damsph/solver/run_folder.cpp
   src/damsph/solver/study.cpp
   src/damsph/solver/sweep.cpp
   src/damsph/solver/validate.cpp)

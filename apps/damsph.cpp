@@ -12,6 +12,7 @@
 #endif
 
 #include "damsph/case/case_config.hpp"
+#include "damsph/solver/memory.hpp"
 #include "damsph/solver/run.hpp"
 #include "damsph/solver/study.hpp"
 #include "damsph/solver/sweep.hpp"
@@ -163,6 +164,8 @@ int main(int argc, char** argv) {
     const damsph::CaseConfig cfg = damsph::read_case(case_file, sets);
     if (*check) {
       std::cout << damsph::resolved_case_toml(cfg);
+      std::cout << "\n# memory estimate: " << damsph::describe(damsph::estimate_memory(cfg)) << "\n";
+      damsph::require_memory(cfg);
       if (cfg.sweep_line > 0) {
         // Every run of the sweep is validated too, and listed.
         const auto plan = damsph::sweep_plan_listing(case_file, sets);

@@ -3,6 +3,7 @@
 // and leave valid frames.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -94,16 +95,72 @@ TEST(Cli, ExistingOutputIsNotOverwrittenWithoutForce) {
   EXPECT_EQ(read(out / "earlier.txt"), "earlier results");
   EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator{}), 1);
 
+  // --force replaces only damsph's own run folders: this one is the user's.
   const auto r2 = run("run " + file.string() + " --out " + out.string() + " --force --quiet");
-  EXPECT_EQ(r2.code, 0) << r2.output;
-  EXPECT_FALSE(fs::exists(out / "earlier.txt"));
-  const std::string summary = read(out / "summary.json");
-  EXPECT_NE(summary.find("\"status\": \"completed\""), std::string::npos);
+  EXPECT_EQ(r2.code, 2) << r2.output;
+  EXPECT_NE(r2.output.find(".damsph-run"), std::string::npos) << r2.output;
+  EXPECT_EQ(read(out / "earlier.txt"), "earlier results");
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator{}), 1);
+}
+
+TEST(Cli, ForceReplacesARunFolderOrAnEmptyOne) {
+  const auto dir = damsph::test::temp_dir("cli");
+  const auto file = damsph::test::write_text(dir / "c.toml", kTiny);
+  const auto out = dir / "out";
+  ASSERT_EQ(run("run " + file.string() + " --out " + out.string() + " --quiet").code, 0);
+  EXPECT_TRUE(fs::exists(out / ".damsph-run"));
+  damsph::test::write_text(out / "stale.txt", "from the earlier run");
+  const auto r = run("run " + file.string() + " --out " + out.string() + " --force --quiet");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(out / "stale.txt"));
+  EXPECT_TRUE(fs::exists(out / ".damsph-run"));
+  EXPECT_NE(read(out / "summary.json").find("\"status\": \"completed\""), std::string::npos);
   EXPECT_TRUE(fs::exists(out / "frames.pvd"));
   EXPECT_TRUE(fs::exists(out / "series.csv"));
   EXPECT_TRUE(fs::exists(out / "damsph.log"));
   EXPECT_TRUE(fs::exists(out / "case.toml"));
   EXPECT_TRUE(fs::exists(out / "frames/frame_00002.vtu"));
+
+  const auto empty = dir / "empty";
+  fs::create_directories(empty);
+  EXPECT_EQ(run("run " + file.string() + " --out " + empty.string() + " --force --quiet").code, 0);
+  EXPECT_TRUE(fs::exists(empty / "summary.json"));
+}
+
+// `--out . --force`, `--out ..`, the case file's own folder and a plain file
+// are refused whatever they hold, even with a marker.
+TEST(Cli, ForceNeverReplacesTheWorkingFolderItsParentsOrTheCaseFolder) {
+  const auto dir = damsph::test::temp_dir("cli");
+  const auto work = dir / "work";
+  fs::create_directories(work);
+  const auto file = damsph::test::write_text(work / "c.toml", kTiny);
+  damsph::test::write_text(work / ".damsph-run", "");
+  damsph::test::write_text(dir / ".damsph-run", "");
+  const std::string in_work = "cd " + work.string() + " && " + std::string(DAMSPH_EXE);
+  for (const std::string out : {".", "..", "./", "../work"}) {
+    const std::string cmd = in_work + " run c.toml --out " + out + " --force --quiet > out.txt 2>&1";
+    const int status = std::system(cmd.c_str());
+    EXPECT_EQ(WEXITSTATUS(status), 2) << out << ": " << read(work / "out.txt");
+    EXPECT_NE(read(work / "out.txt").find("working directory"), std::string::npos) << read(work / "out.txt");
+    EXPECT_TRUE(fs::exists(file)) << out;
+  }
+  // From elsewhere: the folder holding the case file.
+  auto r = run("run " + file.string() + " --out " + work.string() + " --force --quiet");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("holds the case file"), std::string::npos) << r.output;
+  EXPECT_EQ(read(file), kTiny);
+  // A plain file is never an output folder.
+  const auto plain = damsph::test::write_text(dir / "notes.txt", "my notes");
+  r = run("run " + file.string() + " --out " + plain.string() + " --force --quiet");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("not a folder"), std::string::npos) << r.output;
+  EXPECT_EQ(read(plain), "my notes");
+  // geometry and study follow the same rules.
+  r = run("geometry " + file.string() + " --out " + work.string() + " --force");
+  EXPECT_EQ(r.code, 2) << r.output;
+  r = run("study kernels " + file.string() + " --out " + work.string() + " --force");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_EQ(read(file), kTiny);
 }
 
 TEST(Cli, UnstableRunStopsWithExitThreeAndAReason) {
@@ -126,4 +183,64 @@ TEST(Cli, UnstableRunStopsWithExitThreeAndAReason) {
   EXPECT_NE(pvd.find("frame_00000.vtu"), std::string::npos);
   for (const auto& e : fs::directory_iterator(out / "frames"))
     EXPECT_EQ(e.path().extension(), ".vtu") << "temporary file left: " << e.path();
+}
+
+// An obstacle over all the water: refused (exit 2) before the output folder
+// is touched, so --force leaves an earlier run's results in place.
+TEST(Cli, NoWaterLeftIsRefusedBeforeTheFolderIsTouched) {
+  const auto dir = damsph::test::temp_dir("cli");
+  const auto good = damsph::test::write_text(dir / "c.toml", kTiny);
+  const auto out = dir / "out";
+  ASSERT_EQ(run("run " + good.string() + " --out " + out.string() + " --quiet").code, 0);
+  const std::string summary = read(out / "summary.json");
+  const auto dry = damsph::test::write_text(
+      dir / "dry.toml", std::string(kTiny) + "[[obstacle]]\nname = \"block\"\nshape = \"box\"\nmin = [0.0, 0.0]\n"
+                                             "max = [0.15, 0.12]\n");
+  for (const std::string cmd : {"run --quiet", "geometry"}) {
+    const auto r = run(cmd + " " + dry.string() + " --out " + out.string() + " --force");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("obstacle 'block' covers all the water"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("dry.toml:16"), std::string::npos) << r.output;
+    EXPECT_EQ(read(out / "summary.json"), summary) << cmd << ": the earlier results were touched";
+  }
+}
+
+// A case far beyond any machine's memory: check and run refuse it at once,
+// from the estimate, before any particle is allocated.
+TEST(Cli, CaseTooLargeForTheMemoryIsRefusedAtOnce) {
+  const auto dir = damsph::test::temp_dir("cli");
+  const auto file = damsph::test::write_text(dir / "huge.toml", R"([case]
+name = "huge"
+dimension = 3
+[tank]
+min = [0.0, 0.0, 0.0]
+max = [1.0, 1.0, 1.0]
+[[fluid]]
+min = [0.0, 0.0, 0.0]
+max = [1.0, 1.0, 0.9]
+[particles]
+dx = 0.0009
+)");
+  for (const std::string cmd : {"check", "run --quiet", "geometry"}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = run(cmd + " " + file.string() + (cmd == "check" ? "" : " --out " + (dir / "out").string()));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(r.code, 2) << cmd << ": " << r.output;
+    EXPECT_NE(r.output.find("'particles.dx'"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("GiB of memory are available"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("bad_alloc"), std::string::npos) << r.output;
+    EXPECT_LT(seconds, 1.0) << cmd << " took " << seconds << " s: it must not build the particles";
+    EXPECT_FALSE(fs::exists(dir / "out"));
+  }
+  // 1.23e9 fluid particles from the water's volume (0.81 m^3 / dx^3).
+  const auto r = run("check " + file.string());
+  EXPECT_NE(r.output.find("# memory estimate: 1"), std::string::npos) << r.output;
+}
+
+TEST(Cli, CheckPrintsTheMemoryEstimate) {
+  const auto dir = damsph::test::temp_dir("cli");
+  const auto r = run("check " + damsph::test::write_text(dir / "c.toml", kTiny).string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("# memory estimate: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" particles, "), std::string::npos) << r.output;
 }

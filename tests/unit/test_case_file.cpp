@@ -152,3 +152,46 @@ TEST(CaseFile, BoundaryModelChoicesAndRepulsiveKeys) {
   const auto again = test::case_from_text(resolved_case_toml(c));
   EXPECT_EQ(resolved_case_toml(again), resolved_case_toml(c));
 }
+
+// TOML allows nan and inf; no number of a case may be either (one check over
+// the whole file, wherever the number sits).
+TEST(CaseFile, EveryNumberMustBeFinite) {
+  const std::string k = std::string(kGood) + "\n[[obstacle]]\nname = \"gate\"\nshape = \"polygon\"\n";  // lines 17-19
+  const std::string tri = "vertices = [[0.5, 0.0], [0.7, 0.0], [0.6, 0.1]]\n";
+  expect_error(k + tri + "motion = [[0.0, 0.0, 0.0], [nan, 0.1, 0.0]]\n", {21, "obstacle[0].motion[1][0]", "finite"});
+  expect_error(k + tri + "motion = [[0.0, 0.0, 0.0], [1.0, nan, 0.0]]\n", {21, "obstacle[0].motion[1][1]", "finite"});
+  expect_error(k + "vertices = [[0.5, 0.0], [nan, 0.0], [0.6, 0.1]]\n", {20, "obstacle[0].vertices[1][0]", "finite"});
+  expect_error(k + "vertices = [[0.5, 0.0], [inf, 0.0], [0.6, 0.1]]\n", {20, "obstacle[0].vertices[1][0]", "finite"});
+  expect_error(k + tri + "offsets = [[0.0, 0.0], [-inf, 0.0]]\n", {21, "obstacle[0].offsets[1][0]", "finite"});
+  expect_error(edit("dx = 0.01", "dx = 0.01\nh_over_dx = +inf"), {16, "particles.h_over_dx", "finite"});
+  // From --set: named as such.
+  try {
+    test::case_from_text(k + tri, {"obstacle[0].vertices=[[0.5, 0.0], [0.7, nan], [0.6, 0.1]]"});
+    FAIL() << "a nan vertex from --set was accepted";
+  } catch (const CaseError& e) {
+    EXPECT_EQ(e.key(), "obstacle[0].vertices[1][1]");
+    EXPECT_NE(std::string(e.what()).find("--set obstacle[0].vertices="), std::string::npos) << e.what();
+  }
+}
+
+// A tiny positive interval would never let the next output time advance.
+TEST(CaseFile, OutputIntervalsAreZeroOrAboveTheSmallest) {
+  const std::string k = std::string(kGood) + "\n[output]\n";  // line 17
+  for (const std::string key : {"frame_interval", "series_interval", "force_interval", "probe_interval",
+                                "gauge_interval"}) {
+    expect_error(k + key + " = 1e-300\n", {18, "output." + key, "below the smallest"});
+    expect_error(k + key + " = 5e-8\n", {18, "output." + key, "below the smallest"});
+    EXPECT_NO_THROW(test::case_from_text(k + key + " = 0\n")) << key;
+    EXPECT_NO_THROW(test::case_from_text(k + key + " = 1e-7\n")) << key;
+  }
+  // 1e-9 of the end time for long runs.
+  expect_error(k + "series_interval = 1e-5\n[time]\nend = 1e5\n", {18, "output.series_interval", "the smallest, 0.0001 s"});
+  // Named as coming from --set.
+  try {
+    test::case_from_text(kGood, {"output.frame_interval=1e-300"});
+    FAIL();
+  } catch (const CaseError& e) {
+    EXPECT_EQ(e.key(), "output.frame_interval");
+    EXPECT_NE(std::string(e.what()).find("--set output.frame_interval=1e-300"), std::string::npos) << e.what();
+  }
+}

@@ -603,6 +603,23 @@ void read_gauges(Section& top, const toml::node& n, const std::string& path,
   }
 }
 
+// Every number of the case must be finite: TOML allows nan and inf, and no
+// key of a case means anything with them. Checked once over the whole tree
+// (overrides applied), so no key can forget it.
+void require_finite(const toml::node& n, const std::string& key, const std::string& file, const OverrideMap& overrides) {
+  if (auto t = n.as_table()) {
+    for (const auto& [k, v] : *t) require_finite(v, key.empty() ? std::string(k.str()) : key + "." + std::string(k.str()), file, overrides);
+  } else if (auto a = n.as_array()) {
+    for (std::size_t i = 0; i < a->size(); ++i) require_finite(*a->get(i), fmt::format("{}[{}]", key, i), file, overrides);
+  } else if (auto f = n.as_floating_point(); f && !std::isfinite(f->get())) {
+    const std::string what = fmt::format("{} is not a finite number; every number of a case must be finite", f->get());
+    for (const auto& [path, spec] : overrides)
+      if (key == path || key.rfind(path + ".", 0) == 0 || key.rfind(path + "[", 0) == 0)
+        throw CaseError(spec, 0, key, what);
+    throw CaseError(source_file(n, file), source_line(n), key, what);
+  }
+}
+
 }  // namespace
 
 CaseConfig read_case(const std::string& path, const std::vector<std::string>& overrides) {
@@ -624,6 +641,8 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
     key.erase(key.find_last_not_of(" \t") + 1);
     (*override_map)[key] = "--set " + o;
   }
+
+  require_finite(root, "", path, *override_map);
 
   CaseConfig c;
   c.file = path;
@@ -836,6 +855,19 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
     c.output.probe_interval = os->real("probe_interval", 0.005, 0, 1e6);
     c.output.force_lowpass_hz = os->real("force_lowpass_hz", 0, 0, 1e9);
     read_water_level_output(*os, c);
+    // 0 means every step (frames: first and last). Anything else must let the
+    // next output time advance: at least 1e-7 s and 1e-9 of the end time (a
+    // smaller step vanishes in the time's rounding and the run never ends).
+    const Real min_interval = std::max(1e-7, 1e-9 * c.time.end);
+    for (const auto& [key, v] : {std::pair<const char*, Real>{"frame_interval", c.output.frame_interval},
+                                 {"series_interval", c.output.series_interval},
+                                 {"force_interval", c.output.force_interval},
+                                 {"probe_interval", c.output.probe_interval},
+                                 {"gauge_interval", c.output.gauge_interval}})
+      if (v > 0 && v < min_interval)
+        os->fail(key, fmt::format("interval {:.3g} s is below the smallest, {:.3g} s (1e-7 s and 1e-9 of time.end); "
+                                  "give 0 for every step",
+                                  v, min_interval));
     os->finish();
   } else {
     c.output.gauge_interval = c.output.series_interval;

@@ -178,6 +178,16 @@ std::size_t Particles<Dim>::bytes() const {
   return b + registry.scratch_bytes();
 }
 
+template <int Dim>
+std::size_t Particles<Dim>::bytes_per_particle() const {
+  std::size_t b = 0;
+  for (const auto& f : registry.fields())
+    std::visit([&](const auto& comps) {
+      b += comps.size() * sizeof(typename std::decay_t<decltype(*comps.front())>::value_type);
+    }, f.components);
+  return b;
+}
+
 template struct Particles<2>;
 template struct Particles<3>;
 

@@ -158,6 +158,9 @@ struct Particles {
 
   // Bytes held by the registered arrays and the reorder scratch (capacity).
   std::size_t bytes() const;
+  // Bytes one particle takes in the registered arrays (whatever the size):
+  // the memory estimate before any particle exists.
+  std::size_t bytes_per_particle() const;
 
  private:
   bool history_ = false;

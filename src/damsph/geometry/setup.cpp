@@ -5,6 +5,8 @@
 #include <limits>
 #include <unordered_map>
 
+#include <fmt/format.h>
+
 #include "damsph/physics/eos.hpp"
 #include "damsph/physics/repulsive.hpp"
 
@@ -322,9 +324,14 @@ void build_particles(const CaseConfig& c, Particles<Dim>& P) {
   const Real dx = c.particles.dx;
   const int vz = Dim - 1;
   // Fluid keeps its centre at least dx/2 from every solid surface, as at the tank walls.
+  // Which obstacle removed how much water, for the error when none is left.
+  std::vector<std::size_t> carved(c.obstacles.size(), 0);
   auto in_solid = [&](const Vec<Dim>& x) {
-    for (const auto& o : c.obstacles)
-      if (obstacle_distance<Dim>(o, x) < 0.5 * dx * (1 - 1e-9)) return true;
+    for (std::size_t k = 0; k < c.obstacles.size(); ++k)
+      if (obstacle_distance<Dim>(c.obstacles[k], x) < 0.5 * dx * (1 - 1e-9)) {
+        ++carved[k];
+        return true;
+      }
     return false;
   };
   std::vector<Vec<Dim>> fluid;
@@ -344,6 +351,18 @@ void build_particles(const CaseConfig& c, Particles<Dim>& P) {
       if (in_solid(x)) return;
       fluid.push_back(x);
     });
+  }
+  if (fluid.empty()) {
+    // A run without water would "complete" and tell nothing.
+    const auto k = static_cast<std::size_t>(std::max_element(carved.begin(), carved.end()) - carved.begin());
+    if (!carved.empty() && carved[k] > 0)
+      throw CaseError(c.file, c.obstacles[k].line, "obstacle",
+                      fmt::format("obstacle '{}' covers all the water: no fluid particle is left after carving it "
+                                  "out ({} removed)",
+                                  c.obstacles[k].name, carved[k]));
+    throw CaseError(c.file, 0, "particles.dx",
+                    fmt::format("no fluid particle fits: every water block and the wet bed are thinner than dx = {} m",
+                                dx));
   }
   const bool repulsive = c.boundary.model == BoundaryKind::Repulsive;
   const Real db = c.boundary.spacing_ratio * dx;

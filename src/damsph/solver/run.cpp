@@ -20,6 +20,7 @@
 #include "damsph/io/files.hpp"
 #include "damsph/io/vtu.hpp"
 #include "damsph/output/water_level.hpp"
+#include "damsph/solver/run_folder.hpp"
 #include "damsph/solver/simulation.hpp"
 
 #ifndef DAMSPH_VERSION
@@ -64,8 +65,6 @@ std::string summary_json(const CaseConfig& c, const RunSummary& s) {
   return j + "}\n";
 }
 
-void prepare_output_folder(const fs::path& out, bool force);
-
 template <int Dim>
 struct Energies {
   double kinetic = 0, potential = 0, mass = 0, max_speed = 0;
@@ -96,8 +95,12 @@ Energies<Dim> energies(const Simulation<Dim>& sim) {
 
 template <int Dim>
 RunSummary run_dim(const CaseConfig& c, const RunOptions& opt) {
-  // Output folder: refuse to touch existing results unless asked to.
-  prepare_output_folder(opt.out, opt.force);
+  // Everything that can fail on bad input (the particles, the memory) comes
+  // before the output folder is touched.
+  const auto wall0 = std::chrono::steady_clock::now();
+  check_output_folder(opt.out, opt.force, c.file);
+  Simulation<Dim> sim(c);
+  prepare_output_folder(opt.out, opt.force, c.file);
   fs::create_directories(opt.out / "frames");
 
   auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>((opt.out / "damsph.log").string(), true);
@@ -108,8 +111,6 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt) {
   log.flush_on(spdlog::level::info);
 
   write_file_atomic(opt.out / "case.toml", resolved_case_toml(c));
-  const auto wall0 = std::chrono::steady_clock::now();
-  Simulation<Dim> sim(c);
   RunSummary s;
 #ifdef _OPENMP
   s.threads = omp_get_max_threads();
@@ -337,21 +338,11 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt) {
   return s;
 }
 
-void prepare_output_folder(const fs::path& out, bool force) {
-  std::error_code ec;
-  if (fs::exists(out)) {
-    if (!force) throw OutputError(fmt::format("output folder '{}' exists; use --force to replace it", out.string()));
-    fs::remove_all(out, ec);
-    if (ec) throw OutputError(fmt::format("cannot remove '{}': {}", out.string(), ec.message()));
-  }
-  fs::create_directories(out, ec);
-  if (ec) throw OutputError(fmt::format("cannot create '{}': {}", out.string(), ec.message()));
-}
-
 template <int Dim>
 std::size_t geometry_dim(const CaseConfig& c, const fs::path& out, bool force) {
+  check_output_folder(out, force, c.file);
   Simulation<Dim> sim(c);  // builds and validates the particles before anything is written
-  prepare_output_folder(out, force);
+  prepare_output_folder(out, force, c.file);
   write_file_atomic(out / "case.toml", resolved_case_toml(c));
   write_file_atomic(out / "geometry.vtu", vtu_document<Dim>(sim.particles(), 0.0));
   return sim.particles().size();

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "damsph/geometry/setup.hpp"
+#include "damsph/solver/memory.hpp"
 
 namespace damsph {
 
@@ -51,6 +52,12 @@ IntegratorOption make_integrator(const CaseConfig& c) {
   return PredictorCorrector(floor);
 }
 
+// Refuses a case too large for the memory before the first member allocates.
+const CaseConfig& fits_in_memory(const CaseConfig& c) {
+  require_memory(c);
+  return c;
+}
+
 template <int Dim>
 Vec<Dim> lo_of(const Box& b) {
   Vec<Dim> v;
@@ -67,7 +74,7 @@ Vec<Dim> hi_of(const Box& b) {
 
 template <int Dim>
 Simulation<Dim>::Simulation(const CaseConfig& c)
-    : cfg_(c),
+    : cfg_(fits_in_memory(c)),
       P_(std::make_unique<Particles<Dim>>()),
       eos_(c.physics.rho0, c.physics.c0, c.physics.gamma),
       kernel_(make_kernel<Dim>(c)),

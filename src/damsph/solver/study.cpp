@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "damsph/io/files.hpp"
+#include "damsph/solver/run_folder.hpp"
 
 namespace damsph {
 
@@ -18,12 +19,7 @@ std::vector<StudyRow> kernel_study(const std::string& case_file, const StudyOpti
     sets.push_back("output.profile_times=[0.44, 0.8]");
     cases.push_back(read_case(case_file, sets));
   }
-  if (fs::exists(opt.out)) {
-    if (!opt.force)
-      throw OutputError(fmt::format("output folder '{}' exists; use --force to replace it", opt.out.string()));
-    fs::remove_all(opt.out);
-  }
-  fs::create_directories(opt.out);
+  prepare_output_folder(opt.out, opt.force, case_file);
   std::vector<StudyRow> rows;
   std::string csv = "kernel,fluid_particles,boundary_particles,steps,wall_seconds,status\n";
   for (std::size_t i = 0; i < kernels.size(); ++i) {
