@@ -488,6 +488,38 @@ Box particle_domain(const CaseConfig& c) {
   return b;
 }
 
+template <int Dim>
+SolidInterior<Dim>::SolidInterior(const CaseConfig& c, Real depth) : c_(c), depth_(depth) {
+  for (const auto& o : c.obstacles) {
+    Vec<Dim> lo, hi;
+    obstacle_bounds<Dim>(o, lo, hi);
+    lo_.push_back(lo);
+    hi_.push_back(hi);
+  }
+}
+
+template <int Dim>
+bool SolidInterior<Dim>::contains(const Vec<Dim>& x, const std::vector<BodyPose<Dim>>& poses) const {
+  const auto& tank = c_.tank;
+  for (int d = 0; d < Dim; ++d) {
+    const auto k = static_cast<std::size_t>(d);
+    if (!tank.open[k][0] && x[d] < tank.interior.lo[k] - depth_) return true;
+    if (!tank.open[k][1] && x[d] > tank.interior.hi[k] + depth_) return true;
+  }
+  for (std::size_t b = 0; b < c_.obstacles.size(); ++b) {
+    // Back to the obstacle's own frame: x_ref = pivot + R^T (x - pivot - disp).
+    const auto& P = poses[b];
+    const Vec<Dim> r = x - P.pivot - P.disp;
+    Vec<Dim> xr = P.pivot;
+    for (int i = 0; i < Dim; ++i)
+      for (int j = 0; j < Dim; ++j) xr[i] += P.rot[static_cast<std::size_t>(3 * j + i)] * r[j];
+    bool near = true;
+    for (int d = 0; d < Dim; ++d) near = near && xr[d] > lo_[b][d] && xr[d] < hi_[b][d];
+    if (near && obstacle_distance<Dim>(c_.obstacles[b], xr) < -depth_) return true;
+  }
+  return false;
+}
+
 #define DAMSPH_INSTANTIATE(D)                                                                                   \
   template void fill_lattice<D>(const Box&, Real, Lattice, const std::function<void(const Vec<D>&)>&);         \
   template std::vector<Vec<D>> tank_walls<D>(const TankConfig&, Real, int, WallLayout);                         \
@@ -500,6 +532,8 @@ Box particle_domain(const CaseConfig& c) {
   template std::vector<SurfacePoint<D>> obstacle_surface<D>(const ObstacleConfig&, Real);
 DAMSPH_INSTANTIATE(2)
 DAMSPH_INSTANTIATE(3)
+template class SolidInterior<2>;
+template class SolidInterior<3>;
 #undef DAMSPH_INSTANTIATE
 
 }  // namespace damsph

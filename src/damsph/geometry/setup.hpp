@@ -74,6 +74,23 @@ Real surface_height(const CaseConfig& c, const Vec<Dim>& x);
 template <int Dim>
 void build_particles(const CaseConfig& c, Particles<Dim>& P);
 
+// Tells whether a point lies deeper than `depth` inside a solid: beyond a
+// closed face of the tank's interior, or inside an obstacle at its current
+// pose (its signed distance in its own frame). Leak detection: fluid there
+// has passed through a wall whatever the wall model.
+template <int Dim>
+class SolidInterior {
+ public:
+  SolidInterior(const CaseConfig& c, Real depth);
+  // poses[k]: obstacle k's pose now (obstacle_pose, or a floating body's).
+  bool contains(const Vec<Dim>& x, const std::vector<BodyPose<Dim>>& poses) const;
+
+ private:
+  const CaseConfig& c_;
+  Real depth_;
+  std::vector<Vec<Dim>> lo_, hi_;  // obstacles' bounding boxes in their own frame
+};
+
 // Particles beyond this box are removed: closed walls get the boundary
 // thickness plus one spacing, open sides half the tank's extent plus 2h.
 template <int Dim>

@@ -422,11 +422,27 @@ std::optional<Instability> Simulation<Dim>::check_health() {
 
   // Remove particles that left the domain: through an open side that is
   // outflow; through a closed wall it is a leak, a sign of instability.
+  // Every few steps, fluid more than dx/2 inside a tank wall or an obstacle
+  // (whatever the wall model) is a leak too, removed and counted the same.
+  std::optional<SolidInterior<Dim>> solids;
+  std::vector<BodyPose<Dim>> poses;
+  std::vector<std::uint8_t> inside;
+  if (steps_ % 10 == 0) {
+    solids.emplace(cfg_, 0.5 * cfg_.particles.dx);
+    for (std::size_t k = 0; k < cfg_.obstacles.size(); ++k)
+      poses.push_back(floating_of_obstacle_[k] >= 0 ? floating_pose_[static_cast<std::size_t>(floating_of_obstacle_[k])]
+                                                    : obstacle_pose<Dim>(cfg_.obstacles[k], time_));
+    inside.assign(n, 0);
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i)
+      if (P.kind[i] == fluid) inside[i] = solids->contains(P.pos(i), poses);
+  }
   std::vector<std::uint32_t> keep;
   keep.reserve(n);
   std::optional<std::uint32_t> first_leak;
   for (std::size_t i = 0; i < n; ++i) {
-    bool out = false, leak = false;
+    bool out = false, leak = !inside.empty() && inside[i];
+    out = leak;
     for (int d = 0; d < Dim; ++d) {
       const bool below = P.x[d][i] < domain_.lo[d], above = P.x[d][i] > domain_.hi[d];
       if (below || above) {
