@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
 
@@ -147,6 +148,40 @@ int main(int argc, char** argv) {
   validate_cmd->add_flag("--quick", quick, "the quick tier: coarse spacings (CI)");
   validate_cmd->add_flag("--force", force, "run completed runs again");
 
+  // A first word that is no command: name it as such, with the closest command.
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    std::string names, best;
+    std::size_t best_d = 3;
+    for (const auto* sub : app.get_subcommands({})) {
+      const std::string& n = sub->get_name();
+      if (n == word) {
+        best.clear();
+        names.clear();
+        break;
+      }
+      names += (names.empty() ? "" : ", ") + n;
+      // Edit distance, small words: the plain dynamic programme.
+      std::vector<std::size_t> row(n.size() + 1);
+      for (std::size_t j = 0; j <= n.size(); ++j) row[j] = j;
+      for (std::size_t i = 1; i <= word.size(); ++i) {
+        std::size_t diag = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= n.size(); ++j) {
+          const std::size_t up = row[j];
+          row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (word[i - 1] == n[j - 1] ? 0 : 1)});
+          diag = up;
+        }
+      }
+      if (row[n.size()] < best_d) best_d = row[n.size()], best = n;
+    }
+    if (!names.empty()) {
+      std::cerr << "damsph: error: unknown command '" << word << "'"
+                << (best.empty() ? "" : " (did you mean '" + best + "'?)") << "; the commands are " << names
+                << " (damsph --help)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -244,3 +244,19 @@ TEST(Cli, CheckPrintsTheMemoryEstimate) {
   EXPECT_NE(r.output.find("# memory estimate: "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(" particles, "), std::string::npos) << r.output;
 }
+
+TEST(Cli, UnknownCommandIsNamedWithTheClosestOne) {
+  const auto r = run("rn case.toml");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find("unknown command 'rn' (did you mean 'run'?)"), std::string::npos) << r.output;
+  EXPECT_NE(run("frobnicate").output.find("unknown command 'frobnicate'; the commands are check, run"),
+            std::string::npos);
+}
+
+TEST(Cli, SetErrorsSayTheyCameFromSet) {
+  const auto dir = damsph::test::temp_dir("cli");
+  const auto file = damsph::test::write_text(dir / "c.toml", kTiny);
+  const auto r = run("check " + file.string() + " --set time.cfl=2");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.output.find("--set time.cfl=2: 'time.cfl'"), std::string::npos) << r.output;
+}

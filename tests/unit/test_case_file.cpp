@@ -195,3 +195,35 @@ TEST(CaseFile, OutputIntervalsAreZeroOrAboveTheSmallest) {
     EXPECT_NE(std::string(e.what()).find("--set output.frame_interval=1e-300"), std::string::npos) << e.what();
   }
 }
+
+TEST(CaseFile, UnknownKeysSuggestTheClosestName) {
+  expect_error(edit("dx = 0.01", "dx = 0.01\nh_over_xd = 1.3"), {16, "particles.h_over_xd", "did you mean 'h_over_dx'?"});
+  expect_error(edit("[particles]", "[particle]"), {14, "particle", "did you mean 'particles'?"});
+  // Nothing close: no suggestion.
+  expect_error(edit("dx = 0.01", "dx = 0.01\ncolour = 3"), {16, "particles.colour", "unknown key (see"});
+}
+
+// A misspelt required key is reported as unknown, not as missing.
+TEST(CaseFile, UnknownKeyBeforeMissingOne) {
+  expect_error(edit("dx = 0.01", "dxx = 0.01"), {15, "particles.dxx", "did you mean 'dx'?"});
+  expect_error(edit("name = \"t\"", "nmae = \"t\""), {3, "case.nmae", "did you mean 'name'?"});
+}
+
+TEST(CaseFile, SyntaxErrorNamesLineAndColumn) {
+  expect_error(edit("dx = 0.01", "dx = = 0.01"), {15, "", "TOML syntax error at column"});
+}
+
+TEST(CaseFile, OverrideErrorsSayTheyCameFromSet) {
+  try {
+    test::case_from_text(kGood, {"particles.dxx=0.01"});
+    FAIL();
+  } catch (const CaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'dx'?"), std::string::npos) << e.what();
+  }
+  try {
+    test::case_from_text(kGood, {"time.cfl=[1, "});
+    FAIL();
+  } catch (const CaseError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--set time.cfl=[1, ", 0), 0u) << e.what();
+  }
+}

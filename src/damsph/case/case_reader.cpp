@@ -87,6 +87,35 @@ std::string source_file(const toml::node& n, const std::string& fallback) {
 }
 int source_line(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
 
+// Levenshtein distance, for "did you mean" on a misspelt key.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// " (did you mean 'x'?)" for the closest name within 2 edits (a third of a
+// long word), else "".
+template <class Names>
+std::string did_you_mean(const std::string& key, const Names& names) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(2, key.size() / 3) + 1;
+  for (const auto& n : names) {
+    const std::size_t d = edit_distance(key, n);
+    if (d < best_d) best_d = d, best = n;
+  }
+  return best.empty() ? "" : " (did you mean '" + best + "'?)";
+}
+
 // One TOML table being read: remembers which keys were used so that the
 // rest can be reported as unknown.
 using OverrideMap = std::map<std::string, std::string>;  // key path -> "--set key=value"
@@ -99,6 +128,11 @@ class Section {
   std::string key_path(const std::string& k) const { return prefix_.empty() ? k : prefix_ + "." + k; }
 
   [[noreturn]] void fail(const std::string& k, const std::string& what) const {
+    // A missing key may be a misspelt one: the unknown key is the real error.
+    if (what.rfind("required key is missing", 0) == 0)
+      for (const auto& [key, n] : t_)
+        if (!used_.count(std::string(key.str())) && edit_distance(std::string(key.str()), k) <= 2)
+          unknown(std::string(key.str()), n, key.source().begin.line, std::vector<std::string>{k});
     // Values given on the command line are reported as such.
     for (const auto& [path, spec] : *overrides_)
       if (path == key_path(k) || key_path(k).rfind(path + ".", 0) == 0) throw CaseError(spec, 0, key_path(k), what);
@@ -202,21 +236,18 @@ class Section {
   // misspelt section is named as such rather than as a missing one.
   void allow_only(const std::set<std::string>& allowed) const {
     for (const auto& [k, n] : t_)
-      if (!allowed.count(std::string(k.str())))
-        throw CaseError(source_file(n, file_), static_cast<int>(k.source().begin.line), key_path(std::string(k.str())),
-                        "unknown key (see docs/case-file.md for the keys of this section)");
+      if (!allowed.count(std::string(k.str()))) unknown(std::string(k.str()), n, k.source().begin.line, allowed);
   }
 
   // Every key not read is a mistake (usually a typo): report the first.
   void finish() const {
     for (const auto& [k, n] : t_) {
       const std::string key(k.str());
-      if (!used_.count(key)) {
-        throw CaseError(source_file(n, file_), static_cast<int>(k.source().begin.line), key_path(key),
-                        "unknown key (see docs/case-file.md for the keys of this section)");
-      }
+      if (!used_.count(key)) unknown(key, n, k.source().begin.line, used_);
     }
   }
+  // The keys this section asked for (present or not): what it allows.
+  const std::set<std::string>& keys_read() const { return used_; }
 
   const toml::table& table() const { return t_; }
   const std::string& file() const { return file_; }
@@ -238,6 +269,14 @@ class Section {
     if (!std::isfinite(v)) fail(k, "value must be finite");
     if (v < lo || v > hi || (lo_open && v == lo))
       fail(k, fmt::format("value {} is out of range {}{}, {}]", v, lo_open ? "(" : "[", lo, hi));
+  }
+
+  template <class Names>
+  [[noreturn]] void unknown(const std::string& key, const toml::node& n, toml::source_index line,
+                            const Names& allowed) const {
+    throw CaseError(source_file(n, file_), static_cast<int>(line), key_path(key),
+                    "unknown key" + did_you_mean(key, allowed) +
+                        " (see docs/case-file.md for the keys of this section)");
   }
 
   const toml::table& t_;
@@ -632,7 +671,7 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
     root = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
     throw CaseError(path, static_cast<int>(e.source().begin.line), "",
-                    fmt::format("TOML syntax error: {}", e.description()));
+                    fmt::format("TOML syntax error at column {}: {}", e.source().begin.column, e.description()));
   }
   auto override_map = std::make_shared<OverrideMap>();
   for (const auto& o : overrides) {
