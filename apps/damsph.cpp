@@ -13,6 +13,7 @@
 #endif
 
 #include "damsph/case/case_config.hpp"
+#include "damsph/geometry/setup.hpp"
 #include "damsph/solver/memory.hpp"
 #include "damsph/solver/run.hpp"
 #include "damsph/solver/study.hpp"
@@ -201,6 +202,7 @@ int main(int argc, char** argv) {
       std::cout << damsph::resolved_case_toml(cfg);
       std::cout << "\n# memory estimate: " << damsph::describe(damsph::estimate_memory(cfg)) << "\n";
       damsph::require_memory(cfg);
+      for (const auto& w : damsph::case_warnings(cfg)) std::cerr << "damsph: warning: " << w << "\n";
       if (cfg.sweep_line > 0) {
         // Every run of the sweep is validated too, and listed.
         const auto plan = damsph::sweep_plan_listing(case_file, sets);

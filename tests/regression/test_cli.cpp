@@ -260,3 +260,34 @@ TEST(Cli, SetErrorsSayTheyCameFromSet) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.output.find("--set time.cfl=2: 'time.cfl'"), std::string::npos) << r.output;
 }
+
+// Allowed but probably not meant: warned by check and in the run's log.
+TEST(Cli, CheckAndRunWarnAboutSuspiciousSetUps) {
+  const auto dir = damsph::test::temp_dir("cli");
+  const auto file = damsph::test::write_text(dir / "w.toml", std::string(kTiny) + R"([[fluid]]
+min = [0.3, 0.0]
+max = [0.305, 0.05]
+[[obstacle]]
+name = "gate"
+shape = "box"
+min = [0.15, 0.0]
+max = [0.16, 0.15]
+motion = [[0.0, 0.0, 0.0], [0.01, 0.0, 0.1]]
+[[probe]]
+name = "p1"
+at = [0.155, 0.05]
+)");
+  const auto r = run("check " + file.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("warning: probe 'p1' lies inside obstacle 'gate'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("warning: fluid[1] is 0.005 m thick along x, less than dx"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("warning: obstacle 'gate' moves out of the tank (from t = 0.01 s)"), std::string::npos)
+      << r.output;
+  // The same lines in the run's log; the clean case has none.
+  const auto out = dir / "out";
+  ASSERT_EQ(run("run " + file.string() + " --out " + out.string() + " --quiet").code, 0);
+  const std::string log = read(out / "damsph.log");
+  EXPECT_NE(log.find("[warning] probe 'p1' lies inside obstacle 'gate'"), std::string::npos) << log;
+  EXPECT_EQ(run("check " + damsph::test::write_text(dir / "c.toml", kTiny).string()).output.find("warning"),
+            std::string::npos);
+}

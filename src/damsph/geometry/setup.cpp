@@ -520,6 +520,63 @@ bool SolidInterior<Dim>::contains(const Vec<Dim>& x, const std::vector<BodyPose<
   return false;
 }
 
+namespace {
+template <int Dim>
+void warnings_dim(const CaseConfig& c, std::vector<std::string>& w) {
+  const Real dx = c.particles.dx;
+  const char* axes = Dim == 2 ? "xz" : "xyz";
+  for (const auto& p : c.probes) {
+    Vec<Dim> x;
+    for (int d = 0; d < Dim; ++d) x[d] = p.at[static_cast<std::size_t>(d)];
+    for (const auto& o : c.obstacles)
+      if (obstacle_distance<Dim>(o, x) < 0)
+        w.push_back(fmt::format("probe '{}' lies inside obstacle '{}': it will read no water", p.name, o.name));
+  }
+  for (std::size_t i = 0; i < c.fluid.size(); ++i)
+    for (int d = 0; d < Dim; ++d) {
+      const Real t = c.fluid[i].box.hi[d] - c.fluid[i].box.lo[d];
+      if (t < dx)
+        w.push_back(fmt::format("fluid[{}] is {:.3g} m thick along {}, less than dx = {} m: it gets no particles there",
+                                i, t, axes[d], dx));
+    }
+  if (c.wet_bed_depth > 0 && c.wet_bed_depth < dx)
+    w.push_back(fmt::format("the wet bed ({:.3g} m deep) is thinner than dx = {} m: it gets no particles",
+                            c.wet_bed_depth, dx));
+  const Box dom = particle_domain<Dim>(c);
+  for (const auto& o : c.obstacles) {
+    if (o.motion.empty()) continue;
+    Vec<Dim> lo, hi;
+    obstacle_bounds<Dim>(o, lo, hi);
+    bool out_tank = false, out_domain = false;
+    Real when = 0;
+    for (const auto& row : o.motion)
+      for (int d = 0; d < Dim; ++d) {
+        const Real s = row[static_cast<std::size_t>(d + 1)];
+        const auto k = static_cast<std::size_t>(d);
+        const Real tol = 1e-9 * (c.tank.interior.hi[k] - c.tank.interior.lo[k]);
+        const bool t_out = lo[d] + s < c.tank.interior.lo[k] - tol || hi[d] + s > c.tank.interior.hi[k] + tol;
+        const bool d_out = lo[d] + s < dom.lo[k] || hi[d] + s > dom.hi[k];
+        if (t_out && !out_tank) when = row[0];
+        out_tank = out_tank || t_out;
+        out_domain = out_domain || d_out;
+      }
+    if (out_domain)
+      w.push_back(fmt::format("obstacle '{}' moves beyond the particle domain (from t = {} s): its particles there are "
+                              "removed",
+                              o.name, when));
+    else if (out_tank)
+      w.push_back(fmt::format("obstacle '{}' moves out of the tank (from t = {} s)", o.name, when));
+  }
+}
+}  // namespace
+
+std::vector<std::string> case_warnings(const CaseConfig& c) {
+  std::vector<std::string> w;
+  if (c.dimension == 2) warnings_dim<2>(c, w);
+  else warnings_dim<3>(c, w);
+  return w;
+}
+
 #define DAMSPH_INSTANTIATE(D)                                                                                   \
   template void fill_lattice<D>(const Box&, Real, Lattice, const std::function<void(const Vec<D>&)>&);         \
   template std::vector<Vec<D>> tank_walls<D>(const TankConfig&, Real, int, WallLayout);                         \

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "damsph/case/case_config.hpp"
@@ -90,6 +91,11 @@ class SolidInterior {
   Real depth_;
   std::vector<Vec<Dim>> lo_, hi_;  // obstacles' bounding boxes in their own frame
 };
+
+// Things that are allowed but probably not meant (logged by check and run):
+// a probe inside an obstacle, water thinner than dx, an obstacle whose
+// motion takes it out of the tank or beyond the particle domain.
+std::vector<std::string> case_warnings(const CaseConfig& c);
 
 // Particles beyond this box are removed: closed walls get the boundary
 // thickness plus one spacing, open sides half the tank's extent plus 2h.

@@ -17,6 +17,7 @@
 #include <omp.h>
 #endif
 
+#include "damsph/geometry/setup.hpp"
 #include "damsph/io/files.hpp"
 #include "damsph/io/vtu.hpp"
 #include "damsph/output/water_level.hpp"
@@ -122,6 +123,7 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt) {
   log.info("damsph {} case '{}' ({}D): {} fluid + {} boundary particles, dx = {} m, h = {} m, c0 = {:.4g} m/s, "
            "{} threads",
            damsph_version(), c.name, Dim, e0.fluid, e0.boundary, c.particles.dx, c.h, c.physics.c0, s.threads);
+  for (const auto& w : case_warnings(c)) log.warn("{}", w);
   write_file_atomic(opt.out / "summary.json", summary_json(c, s));
 
   std::ofstream series(opt.out / "series.csv");
