@@ -152,3 +152,78 @@ TEST(CaseFile, BoundaryModelChoicesAndRepulsiveKeys) {
   const auto again = test::case_from_text(resolved_case_toml(c));
   EXPECT_EQ(resolved_case_toml(again), resolved_case_toml(c));
 }
+
+// TOML allows nan and inf; no number of a case may be either (one check over
+// the whole file, wherever the number sits).
+TEST(CaseFile, EveryNumberMustBeFinite) {
+  const std::string k = std::string(kGood) + "\n[[obstacle]]\nname = \"gate\"\nshape = \"polygon\"\n";  // lines 17-19
+  const std::string tri = "vertices = [[0.5, 0.0], [0.7, 0.0], [0.6, 0.1]]\n";
+  expect_error(k + tri + "motion = [[0.0, 0.0, 0.0], [nan, 0.1, 0.0]]\n", {21, "obstacle[0].motion[1][0]", "finite"});
+  expect_error(k + tri + "motion = [[0.0, 0.0, 0.0], [1.0, nan, 0.0]]\n", {21, "obstacle[0].motion[1][1]", "finite"});
+  expect_error(k + "vertices = [[0.5, 0.0], [nan, 0.0], [0.6, 0.1]]\n", {20, "obstacle[0].vertices[1][0]", "finite"});
+  expect_error(k + "vertices = [[0.5, 0.0], [inf, 0.0], [0.6, 0.1]]\n", {20, "obstacle[0].vertices[1][0]", "finite"});
+  expect_error(k + tri + "offsets = [[0.0, 0.0], [-inf, 0.0]]\n", {21, "obstacle[0].offsets[1][0]", "finite"});
+  expect_error(edit("dx = 0.01", "dx = 0.01\nh_over_dx = +inf"), {16, "particles.h_over_dx", "finite"});
+  // From --set: named as such.
+  try {
+    test::case_from_text(k + tri, {"obstacle[0].vertices=[[0.5, 0.0], [0.7, nan], [0.6, 0.1]]"});
+    FAIL() << "a nan vertex from --set was accepted";
+  } catch (const CaseError& e) {
+    EXPECT_EQ(e.key(), "obstacle[0].vertices[1][1]");
+    EXPECT_NE(std::string(e.what()).find("--set obstacle[0].vertices="), std::string::npos) << e.what();
+  }
+}
+
+// A tiny positive interval would never let the next output time advance.
+TEST(CaseFile, OutputIntervalsAreZeroOrAboveTheSmallest) {
+  const std::string k = std::string(kGood) + "\n[output]\n";  // line 17
+  for (const std::string key : {"frame_interval", "series_interval", "force_interval", "probe_interval",
+                                "gauge_interval"}) {
+    expect_error(k + key + " = 1e-300\n", {18, "output." + key, "below the smallest"});
+    expect_error(k + key + " = 5e-8\n", {18, "output." + key, "below the smallest"});
+    EXPECT_NO_THROW(test::case_from_text(k + key + " = 0\n")) << key;
+    EXPECT_NO_THROW(test::case_from_text(k + key + " = 1e-7\n")) << key;
+  }
+  // 1e-9 of the end time for long runs.
+  expect_error(k + "series_interval = 1e-5\n[time]\nend = 1e5\n", {18, "output.series_interval", "the smallest, 0.0001 s"});
+  // Named as coming from --set.
+  try {
+    test::case_from_text(kGood, {"output.frame_interval=1e-300"});
+    FAIL();
+  } catch (const CaseError& e) {
+    EXPECT_EQ(e.key(), "output.frame_interval");
+    EXPECT_NE(std::string(e.what()).find("--set output.frame_interval=1e-300"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CaseFile, UnknownKeysSuggestTheClosestName) {
+  expect_error(edit("dx = 0.01", "dx = 0.01\nh_over_xd = 1.3"), {16, "particles.h_over_xd", "did you mean 'h_over_dx'?"});
+  expect_error(edit("[particles]", "[particle]"), {14, "particle", "did you mean 'particles'?"});
+  // Nothing close: no suggestion.
+  expect_error(edit("dx = 0.01", "dx = 0.01\ncolour = 3"), {16, "particles.colour", "unknown key (see"});
+}
+
+// A misspelt required key is reported as unknown, not as missing.
+TEST(CaseFile, UnknownKeyBeforeMissingOne) {
+  expect_error(edit("dx = 0.01", "dxx = 0.01"), {15, "particles.dxx", "did you mean 'dx'?"});
+  expect_error(edit("name = \"t\"", "nmae = \"t\""), {3, "case.nmae", "did you mean 'name'?"});
+}
+
+TEST(CaseFile, SyntaxErrorNamesLineAndColumn) {
+  expect_error(edit("dx = 0.01", "dx = = 0.01"), {15, "", "TOML syntax error at column"});
+}
+
+TEST(CaseFile, OverrideErrorsSayTheyCameFromSet) {
+  try {
+    test::case_from_text(kGood, {"particles.dxx=0.01"});
+    FAIL();
+  } catch (const CaseError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'dx'?"), std::string::npos) << e.what();
+  }
+  try {
+    test::case_from_text(kGood, {"time.cfl=[1, "});
+    FAIL();
+  } catch (const CaseError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--set time.cfl=[1, ", 0), 0u) << e.what();
+  }
+}

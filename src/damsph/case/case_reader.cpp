@@ -87,6 +87,35 @@ std::string source_file(const toml::node& n, const std::string& fallback) {
 }
 int source_line(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
 
+// Levenshtein distance, for "did you mean" on a misspelt key.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// " (did you mean 'x'?)" for the closest name within 2 edits (a third of a
+// long word), else "".
+template <class Names>
+std::string did_you_mean(const std::string& key, const Names& names) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(2, key.size() / 3) + 1;
+  for (const auto& n : names) {
+    const std::size_t d = edit_distance(key, n);
+    if (d < best_d) best_d = d, best = n;
+  }
+  return best.empty() ? "" : " (did you mean '" + best + "'?)";
+}
+
 // One TOML table being read: remembers which keys were used so that the
 // rest can be reported as unknown.
 using OverrideMap = std::map<std::string, std::string>;  // key path -> "--set key=value"
@@ -99,6 +128,11 @@ class Section {
   std::string key_path(const std::string& k) const { return prefix_.empty() ? k : prefix_ + "." + k; }
 
   [[noreturn]] void fail(const std::string& k, const std::string& what) const {
+    // A missing key may be a misspelt one: the unknown key is the real error.
+    if (what.rfind("required key is missing", 0) == 0)
+      for (const auto& [key, n] : t_)
+        if (!used_.count(std::string(key.str())) && edit_distance(std::string(key.str()), k) <= 2)
+          unknown(std::string(key.str()), n, key.source().begin.line, std::vector<std::string>{k});
     // Values given on the command line are reported as such.
     for (const auto& [path, spec] : *overrides_)
       if (path == key_path(k) || key_path(k).rfind(path + ".", 0) == 0) throw CaseError(spec, 0, key_path(k), what);
@@ -202,21 +236,18 @@ class Section {
   // misspelt section is named as such rather than as a missing one.
   void allow_only(const std::set<std::string>& allowed) const {
     for (const auto& [k, n] : t_)
-      if (!allowed.count(std::string(k.str())))
-        throw CaseError(source_file(n, file_), static_cast<int>(k.source().begin.line), key_path(std::string(k.str())),
-                        "unknown key (see docs/case-file.md for the keys of this section)");
+      if (!allowed.count(std::string(k.str()))) unknown(std::string(k.str()), n, k.source().begin.line, allowed);
   }
 
   // Every key not read is a mistake (usually a typo): report the first.
   void finish() const {
     for (const auto& [k, n] : t_) {
       const std::string key(k.str());
-      if (!used_.count(key)) {
-        throw CaseError(source_file(n, file_), static_cast<int>(k.source().begin.line), key_path(key),
-                        "unknown key (see docs/case-file.md for the keys of this section)");
-      }
+      if (!used_.count(key)) unknown(key, n, k.source().begin.line, used_);
     }
   }
+  // The keys this section asked for (present or not): what it allows.
+  const std::set<std::string>& keys_read() const { return used_; }
 
   const toml::table& table() const { return t_; }
   const std::string& file() const { return file_; }
@@ -238,6 +269,14 @@ class Section {
     if (!std::isfinite(v)) fail(k, "value must be finite");
     if (v < lo || v > hi || (lo_open && v == lo))
       fail(k, fmt::format("value {} is out of range {}{}, {}]", v, lo_open ? "(" : "[", lo, hi));
+  }
+
+  template <class Names>
+  [[noreturn]] void unknown(const std::string& key, const toml::node& n, toml::source_index line,
+                            const Names& allowed) const {
+    throw CaseError(source_file(n, file_), static_cast<int>(line), key_path(key),
+                    "unknown key" + did_you_mean(key, allowed) +
+                        " (see docs/case-file.md for the keys of this section)");
   }
 
   const toml::table& t_;
@@ -603,6 +642,23 @@ void read_gauges(Section& top, const toml::node& n, const std::string& path,
   }
 }
 
+// Every number of the case must be finite: TOML allows nan and inf, and no
+// key of a case means anything with them. Checked once over the whole tree
+// (overrides applied), so no key can forget it.
+void require_finite(const toml::node& n, const std::string& key, const std::string& file, const OverrideMap& overrides) {
+  if (auto t = n.as_table()) {
+    for (const auto& [k, v] : *t) require_finite(v, key.empty() ? std::string(k.str()) : key + "." + std::string(k.str()), file, overrides);
+  } else if (auto a = n.as_array()) {
+    for (std::size_t i = 0; i < a->size(); ++i) require_finite(*a->get(i), fmt::format("{}[{}]", key, i), file, overrides);
+  } else if (auto f = n.as_floating_point(); f && !std::isfinite(f->get())) {
+    const std::string what = fmt::format("{} is not a finite number; every number of a case must be finite", f->get());
+    for (const auto& [path, spec] : overrides)
+      if (key == path || key.rfind(path + ".", 0) == 0 || key.rfind(path + "[", 0) == 0)
+        throw CaseError(spec, 0, key, what);
+    throw CaseError(source_file(n, file), source_line(n), key, what);
+  }
+}
+
 }  // namespace
 
 CaseConfig read_case(const std::string& path, const std::vector<std::string>& overrides) {
@@ -615,7 +671,7 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
     root = toml::parse_file(path);
   } catch (const toml::parse_error& e) {
     throw CaseError(path, static_cast<int>(e.source().begin.line), "",
-                    fmt::format("TOML syntax error: {}", e.description()));
+                    fmt::format("TOML syntax error at column {}: {}", e.source().begin.column, e.description()));
   }
   auto override_map = std::make_shared<OverrideMap>();
   for (const auto& o : overrides) {
@@ -624,6 +680,8 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
     key.erase(key.find_last_not_of(" \t") + 1);
     (*override_map)[key] = "--set " + o;
   }
+
+  require_finite(root, "", path, *override_map);
 
   CaseConfig c;
   c.file = path;
@@ -838,6 +896,19 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
     c.output.checkpoint_interval = os->real("checkpoint_interval", 0, 0, 1e6);
     c.output.checkpoint_wall = os->real("checkpoint_wall", 600, 0, 1e9);
     read_water_level_output(*os, c);
+    // 0 means every step (frames: first and last). Anything else must let the
+    // next output time advance: at least 1e-7 s and 1e-9 of the end time (a
+    // smaller step vanishes in the time's rounding and the run never ends).
+    const Real min_interval = std::max(1e-7, 1e-9 * c.time.end);
+    for (const auto& [key, v] : {std::pair<const char*, Real>{"frame_interval", c.output.frame_interval},
+                                 {"series_interval", c.output.series_interval},
+                                 {"force_interval", c.output.force_interval},
+                                 {"probe_interval", c.output.probe_interval},
+                                 {"gauge_interval", c.output.gauge_interval}})
+      if (v > 0 && v < min_interval)
+        os->fail(key, fmt::format("interval {:.3g} s is below the smallest, {:.3g} s (1e-7 s and 1e-9 of time.end); "
+                                  "give 0 for every step",
+                                  v, min_interval));
     os->finish();
   } else {
     c.output.gauge_interval = c.output.series_interval;

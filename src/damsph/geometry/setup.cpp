@@ -5,6 +5,8 @@
 #include <limits>
 #include <unordered_map>
 
+#include <fmt/format.h>
+
 #include "damsph/physics/eos.hpp"
 #include "damsph/physics/repulsive.hpp"
 
@@ -322,9 +324,14 @@ void build_particles(const CaseConfig& c, Particles<Dim>& P) {
   const Real dx = c.particles.dx;
   const int vz = Dim - 1;
   // Fluid keeps its centre at least dx/2 from every solid surface, as at the tank walls.
+  // Which obstacle removed how much water, for the error when none is left.
+  std::vector<std::size_t> carved(c.obstacles.size(), 0);
   auto in_solid = [&](const Vec<Dim>& x) {
-    for (const auto& o : c.obstacles)
-      if (obstacle_distance<Dim>(o, x) < 0.5 * dx * (1 - 1e-9)) return true;
+    for (std::size_t k = 0; k < c.obstacles.size(); ++k)
+      if (obstacle_distance<Dim>(c.obstacles[k], x) < 0.5 * dx * (1 - 1e-9)) {
+        ++carved[k];
+        return true;
+      }
     return false;
   };
   std::vector<Vec<Dim>> fluid;
@@ -344,6 +351,18 @@ void build_particles(const CaseConfig& c, Particles<Dim>& P) {
       if (in_solid(x)) return;
       fluid.push_back(x);
     });
+  }
+  if (fluid.empty()) {
+    // A run without water would "complete" and tell nothing.
+    const auto k = static_cast<std::size_t>(std::max_element(carved.begin(), carved.end()) - carved.begin());
+    if (!carved.empty() && carved[k] > 0)
+      throw CaseError(c.file, c.obstacles[k].line, "obstacle",
+                      fmt::format("obstacle '{}' covers all the water: no fluid particle is left after carving it "
+                                  "out ({} removed)",
+                                  c.obstacles[k].name, carved[k]));
+    throw CaseError(c.file, 0, "particles.dx",
+                    fmt::format("no fluid particle fits: every water block and the wet bed are thinner than dx = {} m",
+                                dx));
   }
   const bool repulsive = c.boundary.model == BoundaryKind::Repulsive;
   const Real db = c.boundary.spacing_ratio * dx;
@@ -469,6 +488,95 @@ Box particle_domain(const CaseConfig& c) {
   return b;
 }
 
+template <int Dim>
+SolidInterior<Dim>::SolidInterior(const CaseConfig& c, Real depth) : c_(c), depth_(depth) {
+  for (const auto& o : c.obstacles) {
+    Vec<Dim> lo, hi;
+    obstacle_bounds<Dim>(o, lo, hi);
+    lo_.push_back(lo);
+    hi_.push_back(hi);
+  }
+}
+
+template <int Dim>
+bool SolidInterior<Dim>::contains(const Vec<Dim>& x, const std::vector<BodyPose<Dim>>& poses) const {
+  const auto& tank = c_.tank;
+  for (int d = 0; d < Dim; ++d) {
+    const auto k = static_cast<std::size_t>(d);
+    if (!tank.open[k][0] && x[d] < tank.interior.lo[k] - depth_) return true;
+    if (!tank.open[k][1] && x[d] > tank.interior.hi[k] + depth_) return true;
+  }
+  for (std::size_t b = 0; b < c_.obstacles.size(); ++b) {
+    // Back to the obstacle's own frame: x_ref = pivot + R^T (x - pivot - disp).
+    const auto& P = poses[b];
+    const Vec<Dim> r = x - P.pivot - P.disp;
+    Vec<Dim> xr = P.pivot;
+    for (int i = 0; i < Dim; ++i)
+      for (int j = 0; j < Dim; ++j) xr[i] += P.rot[static_cast<std::size_t>(3 * j + i)] * r[j];
+    bool near = true;
+    for (int d = 0; d < Dim; ++d) near = near && xr[d] > lo_[b][d] && xr[d] < hi_[b][d];
+    if (near && obstacle_distance<Dim>(c_.obstacles[b], xr) < -depth_) return true;
+  }
+  return false;
+}
+
+namespace {
+template <int Dim>
+void warnings_dim(const CaseConfig& c, std::vector<std::string>& w) {
+  const Real dx = c.particles.dx;
+  const char* axes = Dim == 2 ? "xz" : "xyz";
+  for (const auto& p : c.probes) {
+    Vec<Dim> x;
+    for (int d = 0; d < Dim; ++d) x[d] = p.at[static_cast<std::size_t>(d)];
+    for (const auto& o : c.obstacles)
+      if (obstacle_distance<Dim>(o, x) < 0)
+        w.push_back(fmt::format("probe '{}' lies inside obstacle '{}': it will read no water", p.name, o.name));
+  }
+  for (std::size_t i = 0; i < c.fluid.size(); ++i)
+    for (int d = 0; d < Dim; ++d) {
+      const Real t = c.fluid[i].box.hi[d] - c.fluid[i].box.lo[d];
+      if (t < dx)
+        w.push_back(fmt::format("fluid[{}] is {:.3g} m thick along {}, less than dx = {} m: it gets no particles there",
+                                i, t, axes[d], dx));
+    }
+  if (c.wet_bed_depth > 0 && c.wet_bed_depth < dx)
+    w.push_back(fmt::format("the wet bed ({:.3g} m deep) is thinner than dx = {} m: it gets no particles",
+                            c.wet_bed_depth, dx));
+  const Box dom = particle_domain<Dim>(c);
+  for (const auto& o : c.obstacles) {
+    if (o.motion.empty()) continue;
+    Vec<Dim> lo, hi;
+    obstacle_bounds<Dim>(o, lo, hi);
+    bool out_tank = false, out_domain = false;
+    Real when = 0;
+    for (const auto& row : o.motion)
+      for (int d = 0; d < Dim; ++d) {
+        const Real s = row[static_cast<std::size_t>(d + 1)];
+        const auto k = static_cast<std::size_t>(d);
+        const Real tol = 1e-9 * (c.tank.interior.hi[k] - c.tank.interior.lo[k]);
+        const bool t_out = lo[d] + s < c.tank.interior.lo[k] - tol || hi[d] + s > c.tank.interior.hi[k] + tol;
+        const bool d_out = lo[d] + s < dom.lo[k] || hi[d] + s > dom.hi[k];
+        if (t_out && !out_tank) when = row[0];
+        out_tank = out_tank || t_out;
+        out_domain = out_domain || d_out;
+      }
+    if (out_domain)
+      w.push_back(fmt::format("obstacle '{}' moves beyond the particle domain (from t = {} s): its particles there are "
+                              "removed",
+                              o.name, when));
+    else if (out_tank)
+      w.push_back(fmt::format("obstacle '{}' moves out of the tank (from t = {} s)", o.name, when));
+  }
+}
+}  // namespace
+
+std::vector<std::string> case_warnings(const CaseConfig& c) {
+  std::vector<std::string> w;
+  if (c.dimension == 2) warnings_dim<2>(c, w);
+  else warnings_dim<3>(c, w);
+  return w;
+}
+
 #define DAMSPH_INSTANTIATE(D)                                                                                   \
   template void fill_lattice<D>(const Box&, Real, Lattice, const std::function<void(const Vec<D>&)>&);         \
   template std::vector<Vec<D>> tank_walls<D>(const TankConfig&, Real, int, WallLayout);                         \
@@ -481,6 +589,8 @@ Box particle_domain(const CaseConfig& c) {
   template std::vector<SurfacePoint<D>> obstacle_surface<D>(const ObstacleConfig&, Real);
 DAMSPH_INSTANTIATE(2)
 DAMSPH_INSTANTIATE(3)
+template class SolidInterior<2>;
+template class SolidInterior<3>;
 #undef DAMSPH_INSTANTIATE
 
 }  // namespace damsph

@@ -27,6 +27,8 @@
 #include "damsph/io/vtu.hpp"
 #include "damsph/output/schedule.hpp"
 #include "damsph/output/writers.hpp"
+#include "damsph/geometry/setup.hpp"
+#include "damsph/solver/run_folder.hpp"
 #include "damsph/solver/simulation.hpp"
 
 namespace damsph {
@@ -75,8 +77,6 @@ std::string summary_json(const CaseConfig& c, const RunSummary& s) {
   j += fmt::format("  \"reason\": {}\n", json_string(s.reason));
   return j + "}\n";
 }
-
-void prepare_output_folder(const fs::path& out, bool force);
 
 // SIGINT / SIGTERM: the handler only records the signal; the run loop
 // finishes its step, writes a checkpoint and returns "interrupted".
@@ -234,9 +234,13 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
   // From here on SIGINT/SIGTERM only set the flag; the loop checks it after
   // its first step at the latest.
   const StopSignals signals;
-  // Output folder: refuse to touch existing results unless asked to.
+  // Everything that can fail on bad input (the particles, the memory) comes
+  // before the output folder is touched.
+  const auto wall0 = std::chrono::steady_clock::now();
+  if (!resuming) check_output_folder(opt.out, opt.force, c.file);
+  Simulation<Dim> sim(c);
   if (!resuming) {
-    prepare_output_folder(opt.out, opt.force);
+    prepare_output_folder(opt.out, opt.force, c.file);
     fs::create_directories(opt.out / "frames");
   }
 
@@ -248,8 +252,6 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
   log.flush_on(spdlog::level::info);
 
   if (!resuming) write_file_atomic(opt.out / "case.toml", resolved_case_toml(c));
-  const auto wall0 = std::chrono::steady_clock::now();
-  Simulation<Dim> sim(c);
   RunState st;
   if (resuming) {
     st = read_checkpoint(resume_from, sim);
@@ -276,6 +278,7 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
     log.info("damsph {} case '{}' ({}D): {} fluid + {} boundary particles, dx = {} m, h = {:.15g} m, c0 = {:.4g} m/s, "
              "{} threads",
              damsph_version(), c.name, Dim, st.e0.fluid, st.e0.boundary, c.particles.dx, c.h, c.physics.c0, s.threads);
+    for (const auto& w : case_warnings(c)) log.warn("{}", w);
   }
   write_file_atomic(opt.out / "summary.json", summary_json(c, s));
 
@@ -414,21 +417,11 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
   return s;
 }
 
-void prepare_output_folder(const fs::path& out, bool force) {
-  std::error_code ec;
-  if (fs::exists(out)) {
-    if (!force) throw OutputError(fmt::format("output folder '{}' exists; use --force to replace it", out.string()));
-    fs::remove_all(out, ec);
-    if (ec) throw OutputError(fmt::format("cannot remove '{}': {}", out.string(), ec.message()));
-  }
-  fs::create_directories(out, ec);
-  if (ec) throw OutputError(fmt::format("cannot create '{}': {}", out.string(), ec.message()));
-}
-
 template <int Dim>
 std::size_t geometry_dim(const CaseConfig& c, const fs::path& out, bool force) {
+  check_output_folder(out, force, c.file);
   Simulation<Dim> sim(c);  // builds and validates the particles before anything is written
-  prepare_output_folder(out, force);
+  prepare_output_folder(out, force, c.file);
   write_file_atomic(out / "case.toml", resolved_case_toml(c));
   write_vtu<Dim>(out / "geometry.vtu", sim.particles(), 0.0);
   return sim.particles().size();

@@ -4,6 +4,7 @@
 
 #include "damsph/io/files.hpp"
 #include "damsph/solver/batch.hpp"
+#include "damsph/solver/run_folder.hpp"
 
 namespace damsph {
 
@@ -19,12 +20,7 @@ std::vector<StudyRow> kernel_study(const std::string& case_file, const StudyOpti
     sets.push_back("output.profile_times=[0.44, 0.8]");
     cases.push_back(read_case(case_file, sets));
   }
-  if (fs::exists(opt.out)) {
-    if (!opt.force)
-      throw OutputError(fmt::format("output folder '{}' exists; use --force to replace it", opt.out.string()));
-    fs::remove_all(opt.out);
-  }
-  fs::create_directories(opt.out);
+  prepare_output_folder(opt.out, opt.force, case_file);
   std::vector<BatchRun> batch;
   for (std::size_t i = 0; i < kernels.size(); ++i) batch.push_back({kernels[i], &cases[i]});
   BatchOptions bo;
