@@ -13,8 +13,10 @@ cd "$(dirname "$0")/.."
 fuzz_seconds=${FUZZ_SECONDS:-60}
 # The regression tests under the sanitizers: all but the long end-to-end runs
 # (every shipped case, the 2D study cases, determinism across thread counts,
-# the energy budgets), which run in the plain build.
-asan_regression_filter=${ASAN_REGRESSION_FILTER:-'Cli.*:Sweep.*:ValidateSuite.*:Version.*:Install.*:Forces.*:Floating.*:MovingObstacle.*'}
+# the energy budgets, the output-settings runs), which run in the plain build.
+# The restart round trips and read-only sampling run here: they exercise the
+# checkpoint reader and the sampling index.
+asan_regression_filter=${ASAN_REGRESSION_FILTER:-'Cli.*:Sweep.*:ValidateSuite.*:Version.*:Install.*:Forces.*:Floating.*:MovingObstacle.*:Restart.*:Restart/*:EveryIntegrator/SamplingReadsOnly.*'}
 
 # The Debian packages (and the plain build of damsph that test.sh reuses).
 bash scripts/setup.sh damsph
