@@ -203,7 +203,7 @@ class ProgressMeter {
   template <int Dim>
   std::string line(const Simulation<Dim>& sim, const StepInfo& last, std::size_t frames, double wall) {
     const double t = sim.time();
-    samples_.emplace_back(wall, t, sim.steps());
+    samples_.push_back({wall, t, sim.steps()});
     while (samples_.size() > 2 && wall - samples_.front().wall > 60) samples_.pop_front();
     const auto& old = samples_.front();
     const double span = wall - old.wall;
