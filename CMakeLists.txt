@@ -39,6 +39,10 @@ add_library(damsph_core
   src/damsph/solver/floating.cpp
   src/damsph/solver/manifest.cpp
   src/damsph/solver/memory.cpp
+  src/damsph/solver/pair_loops/cubic_spline.cpp
+  src/damsph/solver/pair_loops/gaussian.cpp
+  src/damsph/solver/pair_loops/quadratic.cpp
+  src/damsph/solver/pair_loops/wendland.cpp
   src/damsph/solver/simulation.cpp
   src/damsph/solver/run.cpp
   src/damsph/solver/run_folder.cpp
@@ -87,7 +91,7 @@ if(DAMSPH_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "DAMSPH_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
   endif()
-  # The library too gets coverage instrumentation, so the fuzzer sees its branches.
-  target_compile_options(damsph_core PRIVATE -fsanitize=fuzzer-no-link)
   add_subdirectory(fuzz)
+  # The readers get coverage instrumentation, so the fuzzer sees their branches.
+  target_compile_options(damsph_readers PRIVATE -fsanitize=fuzzer-no-link)
 endif()

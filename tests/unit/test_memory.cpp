@@ -40,8 +40,12 @@ TEST(MemoryEstimate, OptionsThatAddFieldsCostMore) {
   const auto base = test::case_from_text(test::still_water_2d_case());
   const auto beeman = test::case_from_text(test::still_water_2d_case(), {"time.integrator=beeman"});
   const auto mdbc = test::case_from_text(test::still_water_2d_case(), {"boundary.model=mdbc"});
-  const double b0 = estimate_memory(base).bytes_per_particle;
-  // Beeman's history: 2 Dim + 2 doubles; mDBC's ghost offsets: Dim doubles.
-  EXPECT_DOUBLE_EQ(estimate_memory(beeman).bytes_per_particle - b0, (2 * 2 + 2) * 8.0);
+  const auto verlet = test::case_from_text(test::still_water_2d_case(), {"time.integrator=verlet"});
+  const double b0 = estimate_memory(base).bytes_per_particle;  // predictor-corrector
+  // Beeman's history: 2 Dim + 2 doubles, less the step-start positions (Dim
+  // doubles) that only the predictor-corrector keeps; Verlet keeps none;
+  // mDBC's ghost offsets: Dim doubles.
+  EXPECT_DOUBLE_EQ(estimate_memory(beeman).bytes_per_particle - b0, (2 * 2 + 2 - 2) * 8.0);
+  EXPECT_DOUBLE_EQ(estimate_memory(verlet).bytes_per_particle - b0, -2 * 8.0);
   EXPECT_DOUBLE_EQ(estimate_memory(mdbc).bytes_per_particle - b0, 2 * 8.0);
 }

@@ -115,7 +115,7 @@ TEST(ParticleStore, PermutationMovesEveryRegisteredField) {
     P.id[i] = i;
     P.rho[i] = 1000 + i;
     P.x[0][i] = i;
-    P.v0[1][i] = 10.0 * i;
+    P.v_n[1][i] = 10.0 * i;
     P.kind[i] = static_cast<std::uint8_t>(i % 2);
   }
   const std::vector<std::uint32_t> perm{3, 1, 2};  // also drops particle 0
@@ -125,7 +125,7 @@ TEST(ParticleStore, PermutationMovesEveryRegisteredField) {
     EXPECT_EQ(P.id[i], perm[i]);
     EXPECT_EQ(P.rho[i], 1000 + perm[i]);
     EXPECT_EQ(P.x[0][i], perm[i]);
-    EXPECT_EQ(P.v0[1][i], 10.0 * perm[i]);
+    EXPECT_EQ(P.v_n[1][i], 10.0 * perm[i]);
     EXPECT_EQ(P.kind[i], perm[i] % 2);
     EXPECT_EQ(P.acc[0].size(), 3u);
   }

@@ -94,9 +94,18 @@ Particles<Dim>::Particles() {
                     comps(acc));
   registry.add_real("drho_dt", "kg/m^3/s", "continuity rate", false, R::Transient, {&drho});
   registry.add_real("xsph", "m/s", "XSPH velocity correction", false, R::Transient, comps(xsph));
-  registry.add_real("position_n", "m", "position at step start", false, R::StepState, comps(x0));
-  registry.add_real("velocity_n", "m/s", "velocity at step start", false, R::StepState, comps(v0));
-  registry.add_real("density_n", "kg/m^3", "density at step start", false, R::StepState, {&rho0});
+  registry.add_real("velocity_n", "m/s", "velocity at step start", false, R::StepState, comps(v_n));
+  registry.add_real("density_n", "kg/m^3", "density at step start", false, R::StepState, {&rho_n});
+}
+
+template <int Dim>
+void Particles<Dim>::enable_step_positions() {
+  if (step_positions_) return;
+  step_positions_ = true;
+  std::vector<std::vector<Real>*> c;
+  for (auto& a : x_n) c.push_back(&a);
+  registry.add_real("position_n", "m", "position at step start", false, FieldRole::StepState, c);
+  registry.resize(size());
 }
 
 template <int Dim>

@@ -88,9 +88,12 @@ struct Particles {
   // of the case (so forces can be summed per obstacle).
   std::vector<std::uint8_t> body;
 
-  // State at the start of a step, kept by two-stage integrators.
-  VecArray x0, v0;
-  Array rho0;
+  // State at the start of a step (or the step before, for Verlet), kept by
+  // the integrators. Positions only for those that need them
+  // (enable_step_positions()), else empty.
+  VecArray x_n, v_n;
+  Array rho_n;
+  void enable_step_positions();
 
   // Rate history for multi-step integrators (Beeman); empty unless
   // enable_history() registered them.
@@ -164,6 +167,7 @@ struct Particles {
 
  private:
   bool history_ = false;
+  bool step_positions_ = false;
   bool ghosts_ = false;
   bool motion_ = false;
   bool wall_normals_ = false;

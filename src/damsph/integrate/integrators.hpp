@@ -5,8 +5,10 @@
 // Traits the step pipeline reads:
 //   fresh_rates   the step needs rates at the state it starts from (else the
 //                 rates of the previous step's last evaluation are used)
-//   keeps_history the saved-state fields (x0, v0, rho0) carry information
+//   keeps_history the saved-state fields (x_n, v_n, rho_n) carry information
 //                 from one step to the next, so every sort must keep them
+//   saves_positions the step keeps x_n (Particles::enable_step_positions);
+//                 the others leave it unallocated
 //   evaluations_per_step  force evaluations per step (for throughput figures)
 // Only fluid particles move. Dynamic boundary particles evolve their
 // density, floored at rho_floor so that walls never pull on the fluid.
@@ -56,7 +58,7 @@ bool store_density(Particles<Dim>& P, std::size_t i, Real rho, Real rho_floor) {
 class PredictorCorrector {
  public:
   static constexpr const char* name = "predictor_corrector";
-  static constexpr bool fresh_rates = true, keeps_history = false;
+  static constexpr bool fresh_rates = true, keeps_history = false, saves_positions = true;
   static constexpr int evaluations_per_step = 2;
   explicit PredictorCorrector(Real rho_floor) : rho_floor_(rho_floor) {}
   // Step-to-step memory beyond the particle fields (checkpoints): none.
@@ -65,6 +67,7 @@ class PredictorCorrector {
 
   template <int Dim, class Rates>
   void step(Particles<Dim>& P, Real dt, Rates&& rates) {
+    P.enable_step_positions();  // no-op once the store has them (Simulation registers them up front)
     save(P);
     advance(P, 0.5 * dt);  // predictor with F^n
     rates();               // F^{n+1/2}
@@ -76,21 +79,21 @@ class PredictorCorrector {
   static void save(Particles<Dim>& P) {
     detail::for_each_particle(P.size(), [&](std::size_t i) {
       for (int d = 0; d < Dim; ++d) {
-        P.x0[d][i] = P.x[d][i];
-        P.v0[d][i] = P.v[d][i];
+        P.x_n[d][i] = P.x[d][i];
+        P.v_n[d][i] = P.v[d][i];
       }
-      P.rho0[i] = P.rho[i];
+      P.rho_n[i] = P.rho[i];
     });
   }
   // phi = phi^n + dt F; x uses the velocity of the state the rates were taken at.
   template <int Dim>
   void advance(Particles<Dim>& P, Real dt) const {
     detail::for_each_particle(P.size(), [&](std::size_t i) {
-      const Real rho = P.rho0[i] + dt * P.drho[i];
+      const Real rho = P.rho_n[i] + dt * P.drho[i];
       if (!detail::store_density(P, i, rho, rho_floor_)) return;
       for (int d = 0; d < Dim; ++d) {
-        P.x[d][i] = P.x0[d][i] + dt * (P.v[d][i] + P.xsph[d][i]);
-        P.v[d][i] = P.v0[d][i] + dt * P.acc[d][i];
+        P.x[d][i] = P.x_n[d][i] + dt * (P.v[d][i] + P.xsph[d][i]);
+        P.v[d][i] = P.v_n[d][i] + dt * P.acc[d][i];
       }
     });
   }
@@ -100,7 +103,7 @@ class PredictorCorrector {
 class Symplectic {
  public:
   static constexpr const char* name = "symplectic";
-  static constexpr bool fresh_rates = false, keeps_history = false;
+  static constexpr bool fresh_rates = false, keeps_history = false, saves_positions = false;
   static constexpr int evaluations_per_step = 1;
   explicit Symplectic(Real rho_floor) : rho_floor_(rho_floor) {}
   std::int64_t memory() const { return 0; }
@@ -110,11 +113,11 @@ class Symplectic {
   void step(Particles<Dim>& P, Real dt, Rates&& rates) {
     const Real h = 0.5 * dt;
     detail::for_each_particle(P.size(), [&](std::size_t i) {
-      P.rho0[i] = P.rho[i];
+      P.rho_n[i] = P.rho[i];
       const Real rho = P.rho[i] + h * P.drho[i];
       if (!detail::store_density(P, i, rho, rho_floor_)) return;
       for (int d = 0; d < Dim; ++d) {
-        P.v0[d][i] = P.v[d][i];
+        P.v_n[d][i] = P.v[d][i];
         P.x[d][i] += h * (P.v[d][i] + P.xsph[d][i]);
         P.v[d][i] += h * P.acc[d][i];
       }
@@ -122,11 +125,11 @@ class Symplectic {
     rates();  // F^{n+1/2}
     detail::for_each_particle(P.size(), [&](std::size_t i) {
       const Real e = dt * P.drho[i] / P.rho[i];
-      const Real rho = P.rho0[i] * (2 + e) / (2 - e);
+      const Real rho = P.rho_n[i] * (2 + e) / (2 - e);
       if (!detail::store_density(P, i, rho, rho_floor_)) return;
       for (int d = 0; d < Dim; ++d) {
         const Real xs = P.xsph[d][i];
-        P.v[d][i] = P.v0[d][i] + dt * P.acc[d][i];
+        P.v[d][i] = P.v_n[d][i] + dt * P.acc[d][i];
         P.x[d][i] += h * (P.v[d][i] + xs);
       }
     });
@@ -139,7 +142,7 @@ class Symplectic {
 class Verlet {
  public:
   static constexpr const char* name = "verlet";
-  static constexpr bool fresh_rates = true, keeps_history = true;
+  static constexpr bool fresh_rates = true, keeps_history = true, saves_positions = false;
   static constexpr int evaluations_per_step = 1;
   Verlet(Real rho_floor, int euler_every) : rho_floor_(rho_floor), euler_every_(std::max(1, euler_every)) {}
   std::int64_t memory() const { return count_; }  // steps taken: where the Euler steps fall
@@ -147,20 +150,20 @@ class Verlet {
 
   template <int Dim, class Rates>
   void step(Particles<Dim>& P, Real dt, Rates&&) {
-    // v0/rho0 hold phi^{n-1}; the first step (and every M-th) is an Euler step.
+    // v_n/rho_n hold phi^{n-1}; the first step (and every M-th) is an Euler step.
     const bool euler = count_++ % euler_every_ == 0;
     const Real k = euler ? dt : 2 * dt;
     detail::for_each_particle(P.size(), [&](std::size_t i) {
-      const Real base_rho = euler ? P.rho[i] : P.rho0[i];
-      P.rho0[i] = P.rho[i];
+      const Real base_rho = euler ? P.rho[i] : P.rho_n[i];
+      P.rho_n[i] = P.rho[i];
       const Real rho = base_rho + k * P.drho[i];
       if (!detail::store_density(P, i, rho, rho_floor_)) return;
       for (int d = 0; d < Dim; ++d) {
         const Real v_n = P.v[d][i];
-        const Real base_v = euler ? v_n : P.v0[d][i];
+        const Real base_v = euler ? v_n : P.v_n[d][i];
         P.x[d][i] += dt * (v_n + P.xsph[d][i]) + 0.5 * dt * dt * P.acc[d][i];
         P.v[d][i] = base_v + k * P.acc[d][i];
-        P.v0[d][i] = v_n;
+        P.v_n[d][i] = v_n;
       }
     });
   }
@@ -174,7 +177,7 @@ class Verlet {
 class Beeman {
  public:
   static constexpr const char* name = "beeman";
-  static constexpr bool fresh_rates = false, keeps_history = true;
+  static constexpr bool fresh_rates = false, keeps_history = true, saves_positions = false;
   static constexpr int evaluations_per_step = 1;
   explicit Beeman(Real rho_floor) : rho_floor_(rho_floor) {}
   std::int64_t memory() const { return started_ ? 1 : 0; }
@@ -193,23 +196,23 @@ class Beeman {
       }
       for (int d = 0; d < Dim; ++d) P.acc_n[d][i] = P.acc[d][i];
       P.drho_n[i] = P.drho[i];
-      P.rho0[i] = P.rho[i];
+      P.rho_n[i] = P.rho[i];
       const Real rho = P.rho[i] + 0.5 * dt * (3 * P.drho[i] - P.drho_prev[i]);
       if (!detail::store_density(P, i, rho, rho_floor_)) return;
       for (int d = 0; d < Dim; ++d) {
         const Real fn = P.acc[d][i], fp = P.acc_prev[d][i];
-        P.v0[d][i] = P.v[d][i];
+        P.v_n[d][i] = P.v[d][i];
         P.x[d][i] += dt * (P.v[d][i] + P.xsph[d][i]) + dt * dt / 6 * (4 * fn - fp);
         P.v[d][i] += 0.5 * dt * (3 * fn - fp);
       }
     });
     rates();  // F^{n+1} at the predicted state
     detail::for_each_particle(P.size(), [&](std::size_t i) {
-      const Real rho = P.rho0[i] + dt / 12 * (5 * P.drho[i] + 8 * P.drho_n[i] - P.drho_prev[i]);
+      const Real rho = P.rho_n[i] + dt / 12 * (5 * P.drho[i] + 8 * P.drho_n[i] - P.drho_prev[i]);
       P.drho_prev[i] = P.drho_n[i];
       if (detail::store_density(P, i, rho, rho_floor_))
         for (int d = 0; d < Dim; ++d)
-          P.v[d][i] = P.v0[d][i] + dt / 12 * (5 * P.acc[d][i] + 8 * P.acc_n[d][i] - P.acc_prev[d][i]);
+          P.v[d][i] = P.v_n[d][i] + dt / 12 * (5 * P.acc[d][i] + 8 * P.acc_n[d][i] - P.acc_prev[d][i]);
       for (int d = 0; d < Dim; ++d) P.acc_prev[d][i] = P.acc_n[d][i];
     });
   }

@@ -4,8 +4,14 @@
 // permutation that orders them by cell; the caller applies it to every field
 // (FieldRegistry::apply_permutation). Queries then assume that sorted order,
 // so each row of three neighbouring cells is one contiguous index range.
-// Physics sees only for_each_neighbor(); BruteForceNeighbors has the same
-// interface for tests and debugging.
+// Physics sees only for_each_neighbor() and for_each_neighbor_by_kind();
+// BruteForceNeighbors has the same interface for tests and debugging.
+//
+// Built with the particle kinds, the list bins fluid and boundary particles
+// apart: all fluid first, then all boundary particles, each group by cell.
+// A row of cells is then one fluid range and one boundary range, so a query
+// that wants only fluid neighbours (a wall particle's, the mDBC ghosts')
+// never looks at a boundary particle: most of a wall's neighbours are walls.
 #pragma once
 
 #include <algorithm>
@@ -38,11 +44,14 @@ class CellList {
       stride_[d] = static_cast<std::int64_t>(total);
       total *= static_cast<std::size_t>(n_[d]);
     }
+    cells_ = total;
     cell_start_.assign(total + 1, 0);
   }
 
   Real radius() const { return radius_; }
-  std::size_t cell_count() const { return cell_start_.size() - 1; }
+  std::size_t cell_count() const { return cells_; }
+  // Whether the last build() binned fluid and boundary particles apart.
+  bool split_by_kind() const { return groups_ == 2; }
 
   std::int64_t cell_coord(Real x, int d) const {
     const auto c = static_cast<std::int64_t>(std::floor((x - lo_[d]) * inv_cell_));
@@ -58,13 +67,19 @@ class CellList {
   // Bins the particles; `perm` receives new-to-old indices (sorted[i] =
   // old[perm[i]]). `cell` is work space for the cell of each particle
   // (computed in parallel; the counting sort itself is serial and cheap).
-  void build(const PositionsView<Dim>& x, std::vector<std::uint32_t>& perm, std::vector<std::uint32_t>& cell) {
-    if (cell_count() >= (std::size_t{1} << 32) - 1) throw std::length_error("cell grid too large");
+  // With `kind` (Kind per particle), fluid goes first, then the boundary
+  // particles; without, one group.
+  void build(const PositionsView<Dim>& x, std::vector<std::uint32_t>& perm, std::vector<std::uint32_t>& cell,
+             std::span<const std::uint8_t> kind = {}) {
+    if (2 * cells_ >= (std::size_t{1} << 32) - 1) throw std::length_error("cell grid too large");
     const std::size_t n = x[0].size();
+    groups_ = kind.empty() ? 1 : 2;
+    cell_start_.assign(groups_ * cells_ + 1, 0);
     cell.resize(n);
+    const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
 #pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) cell[i] = static_cast<std::uint32_t>(cell_of(x, i));
-    std::fill(cell_start_.begin(), cell_start_.end(), 0);
+    for (std::size_t i = 0; i < n; ++i)
+      cell[i] = static_cast<std::uint32_t>(cell_of(x, i) + (!kind.empty() && kind[i] != fluid ? cells_ : 0));
     for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell[i] + 1];
     for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
     perm.resize(n);
@@ -86,19 +101,48 @@ class CellList {
   }
 
   // The same for an arbitrary point p (skip: an index to leave out, or
-  // no_skip): f(j, p - x_j, r2).
+  // no_skip): f(j, p - x_j, r2). Fluid neighbours first, then boundary ones
+  // (when built with kinds).
   // Inlined into the caller's loop, so that its per-pair sums stay in registers.
   template <class F>
   DAMSPH_INLINE void for_each_near(const PositionsView<Dim>& x, const Vec<Dim>& p, std::size_t skip, F&& f) const {
+    for_each_near_split(x, p, skip, true, f, f);
+  }
+
+  // Neighbours of i by kind: on_fluid(j, dx, r2) for each fluid j, then,
+  // if `walls`, on_wall(j, dx, r2) for each boundary j. Needs a build with
+  // kinds (split_by_kind()); for_each_neighbor_by_kind() below checks.
+  template <class FF, class FW>
+  DAMSPH_INLINE void for_each_neighbor_split(const PositionsView<Dim>& x, std::size_t i, bool walls, FF&& on_fluid,
+                                             FW&& on_wall) const {
+    Vec<Dim> xi;
+    for (int d = 0; d < Dim; ++d) xi[d] = x[d][i];
+    for_each_near_split(x, xi, i, walls, on_fluid, on_wall);
+  }
+
+  template <class FF, class FW>
+  DAMSPH_INLINE void for_each_near_split(const PositionsView<Dim>& x, const Vec<Dim>& p, std::size_t skip, bool walls,
+                                         FF&& on_fluid, FW&& on_wall) const {
+    visit_near(x, p, skip, walls, on_fluid, on_wall, [](std::uint32_t k) DAMSPH_INLINE { return k; });
+  }
+
+  // The traversal behind every query. `index` maps a place in the binned
+  // order to a store index: the identity when the store was permuted into
+  // that order (the solver), the binning's permutation when it was not
+  // (IndexCells, for output sampling).
+  template <class FF, class FW, class Index>
+  DAMSPH_INLINE void visit_near(const PositionsView<Dim>& x, const Vec<Dim>& p, std::size_t skip, bool walls,
+                                FF& on_fluid, FW& on_wall, Index index) const {
     std::array<std::int64_t, Dim> ci;
     for (int d = 0; d < Dim; ++d) ci[d] = cell_coord(p[d], d);
     const Real r2max = radius_ * radius_;
     const std::int64_t x_lo = std::max<std::int64_t>(ci[0] - 1, 0);
     const std::int64_t x_hi = std::min<std::int64_t>(ci[0] + 1, n_[0] - 1);
-    auto row = [&](std::int64_t row_offset) DAMSPH_INLINE {
-      const auto b = cell_start_[static_cast<std::size_t>(row_offset + x_lo)];
-      const auto e = cell_start_[static_cast<std::size_t>(row_offset + x_hi + 1)];
-      for (std::uint32_t j = b; j < e; ++j) {
+    auto range = [&](std::size_t first, std::size_t last, auto& f) DAMSPH_INLINE {
+      const auto b = cell_start_[first];
+      const auto e = cell_start_[last];
+      for (std::uint32_t k = b; k < e; ++k) {
+        const std::size_t j = index(k);
         if (j == skip) continue;
         Vec<Dim> dx;
         Real r2 = 0;
@@ -106,8 +150,14 @@ class CellList {
           dx[d] = p[d] - x[d][j];
           r2 += dx[d] * dx[d];
         }
-        if (r2 < r2max) f(static_cast<std::size_t>(j), dx, r2);
+        if (r2 < r2max) f(j, dx, r2);
       }
+    };
+    auto row = [&](std::int64_t row_offset) DAMSPH_INLINE {
+      const auto first = static_cast<std::size_t>(row_offset + x_lo);
+      const auto last = static_cast<std::size_t>(row_offset + x_hi + 1);
+      range(first, last, on_fluid);
+      if (groups_ == 2 && walls) range(first + cells_, last + cells_, on_wall);
     };
     const std::int64_t y_lo = std::max<std::int64_t>(ci[1] - 1, 0);
     const std::int64_t y_hi = std::min<std::int64_t>(ci[1] + 1, n_[1] - 1);
@@ -129,7 +179,9 @@ class CellList {
   Vec<Dim> lo_;
   Real radius_, inv_cell_;
   std::array<std::int64_t, Dim> n_{}, stride_{};
-  std::vector<std::uint32_t> cell_start_;
+  std::size_t cells_ = 1;  // cells in the grid
+  std::size_t groups_ = 1;  // 2: fluid and boundary binned apart
+  std::vector<std::uint32_t> cell_start_;  // groups_ * cells_ + 1 starts
 };
 
 // O(N^2) twin of CellList with the same query, for tests and debugging.
@@ -161,5 +213,47 @@ class BruteForceNeighbors {
  private:
   Real radius_;
 };
+
+// Neighbours of i by kind for any neighbour search: on_fluid for fluid
+// neighbours, then on_wall for boundary ones if `walls`. A CellList built
+// with kinds walks the two ranges; anything else tests each neighbour's kind.
+template <int Dim, class Neighbors, class FF, class FW>
+DAMSPH_INLINE inline void for_each_neighbor_by_kind(const Neighbors& nb, const PositionsView<Dim>& x,
+                                                    std::span<const std::uint8_t> kind, std::size_t i, bool walls,
+                                                    FF&& on_fluid, FW&& on_wall) {
+  if constexpr (requires { nb.split_by_kind(); }) {
+    if (nb.split_by_kind()) {
+      nb.for_each_neighbor_split(x, i, walls, on_fluid, on_wall);
+      return;
+    }
+  }
+  const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
+  nb.for_each_neighbor(x, i, [&](std::size_t j, const Vec<Dim>& dx, Real r2) DAMSPH_INLINE {
+    if (kind[j] == fluid)
+      on_fluid(j, dx, r2);
+    else if (walls)
+      on_wall(j, dx, r2);
+  });
+}
+
+// The same for a point p (skip as in for_each_near).
+template <int Dim, class Neighbors, class FF, class FW>
+DAMSPH_INLINE inline void for_each_near_by_kind(const Neighbors& nb, const PositionsView<Dim>& x,
+                                                std::span<const std::uint8_t> kind, const Vec<Dim>& p,
+                                                std::size_t skip, bool walls, FF&& on_fluid, FW&& on_wall) {
+  if constexpr (requires { nb.split_by_kind(); }) {
+    if (nb.split_by_kind()) {
+      nb.for_each_near_split(x, p, skip, walls, on_fluid, on_wall);
+      return;
+    }
+  }
+  const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
+  nb.for_each_near(x, p, skip, [&](std::size_t j, const Vec<Dim>& dx, Real r2) DAMSPH_INLINE {
+    if (kind[j] == fluid)
+      on_fluid(j, dx, r2);
+    else if (walls)
+      on_wall(j, dx, r2);
+  });
+}
 
 }  // namespace damsph

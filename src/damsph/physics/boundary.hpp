@@ -31,6 +31,7 @@ void mdbc_update(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel, R
   const std::size_t n = P.size();
   PositionsView<Dim> X;
   for (int d = 0; d < Dim; ++d) X[d] = P.x[d];
+  const std::span<const std::uint8_t> kind(P.kind);
   const Real m = P.mass;
   constexpr int N = Dim + 1;
 #pragma omp parallel for schedule(dynamic, 256)
@@ -43,8 +44,7 @@ void mdbc_update(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel, R
     }
     std::array<std::array<Real, N>, N> A{};
     std::array<Real, N> rhs{};
-    nb.for_each_near(X, xg, no_skip, [&](std::size_t f, const Vec<Dim>& d_gf, Real r2) {
-      if (!P.is_fluid(f)) return;
+    auto fluid_node = [&](std::size_t f, const Vec<Dim>& d_gf, Real r2) DAMSPH_INLINE {
       const Real r = std::sqrt(r2);
       const Real w = kernel.W(r), gf = kernel.grad_factor(r);
       const Real V = m / P.rho[f];
@@ -56,7 +56,8 @@ void mdbc_update(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel, R
         for (int j = 0; j < Dim; ++j) A[i][j + 1] += V * row[i] * (-d_gf[j]);  // x_f - x_g
         rhs[i] += m * row[i];
       }
-    });
+    };
+    for_each_near_by_kind<Dim>(nb, X, kind, xg, no_skip, false, fluid_node, [](std::size_t, const Vec<Dim>&, Real) {});
     // A[0][0] = sum V W is the kernel's fluid coverage at the ghost (1 when
     // full): the gradient is trusted only where at least half is covered.
     Real rho = rho0;

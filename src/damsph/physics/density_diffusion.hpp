@@ -38,16 +38,16 @@ class MolteniColagrossi {
  public:
   static constexpr const char* name = "molteni_colagrossi";
   static constexpr bool active = true;
-  MolteniColagrossi(Real delta, Real h, Real c0) : coef_(2 * delta * h * c0), eta2_(0.01 * h * h) {}
+  MolteniColagrossi(Real delta, Real h, Real c0) : coef_(2 * delta * h * c0) {}
 
   template <int Dim>
   Real drho(const PairContext<Dim>& p) const {
     // (x_b - x_a) . grad_a W > 0
-    return coef_ * (p.rho_b - p.rho_a) * (-dot(p.dx, p.grad)) / (p.r2 + eta2_) * p.mass_b / p.rho_b;
+    return coef_ * (p.rho_b - p.rho_a) * (-dot(p.dx, p.grad)) * p.inv_r2_eta2 * p.mass_b * p.inv_rho_b;
   }
 
  private:
-  Real coef_, eta2_;
+  Real coef_;
 };
 
 class Fourtakas {
@@ -57,7 +57,7 @@ class Fourtakas {
   static constexpr int max_terms = 12;
 
   Fourtakas(Real delta, Real h, Real c0, Real rho0, Real gravity, Real tait_b, Real gamma)
-      : coef_(2 * delta * h * c0), eta2_(0.01 * h * h), rho0_(rho0), k_(rho0 * gravity / tait_b),
+      : coef_(2 * delta * h * c0), rho0_(rho0), k_(rho0 * gravity / tait_b),
         inv_gamma_(1 / gamma) {
     // Pairs are closer than the kernel support 2h, so |x| < k 2h.
     const Real x_max = std::abs(k_) * 2 * h;
@@ -90,11 +90,11 @@ class Fourtakas {
   template <int Dim>
   Real drho(const PairContext<Dim>& p) const {
     const Real hydro = hydrostatic_difference(p.dx[Dim - 1]);  // z_a - z_b
-    return coef_ * (p.rho_b - p.rho_a - hydro) * (-dot(p.dx, p.grad)) / (p.r2 + eta2_) * p.mass_b / p.rho_b;
+    return coef_ * (p.rho_b - p.rho_a - hydro) * (-dot(p.dx, p.grad)) * p.inv_r2_eta2 * p.mass_b * p.inv_rho_b;
   }
 
  private:
-  Real coef_, eta2_, rho0_, k_, inv_gamma_;
+  Real coef_, rho0_, k_, inv_gamma_;
   std::array<Real, max_terms> series_{};
   int terms_ = 0;
 };

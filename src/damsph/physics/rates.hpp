@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <vector>
 
 #include "damsph/core/particles.hpp"
@@ -82,9 +83,12 @@ DAMSPH_INLINE inline PairContext<Dim> pair_geometry(const Particles<Dim>& P, std
 template <int Dim>
 DAMSPH_INLINE inline void pair_state(PairContext<Dim>& c, const Particles<Dim>& P, Real rho_a, Real c_a,
                                      const TaitEos& eos, Real h) {
-  c.mu = h * c.vdotr / (c.r2 + 0.01 * h * h);
+  c.inv_r2_eta2 = 1 / (c.r2 + 0.01 * h * h);
+  c.mu = h * c.vdotr * c.inv_r2_eta2;
   c.rho_a = rho_a;
   c.rho_b = P.rho[c.b];
+  c.inv_rho_b = 1 / c.rho_b;
+  c.inv_rho_sum = 1 / (rho_a + c.rho_b);
   c.c_a = c_a;
   c.c_b = eos.sound_speed(c.rho_b);
   c.mass_b = P.mass;
@@ -120,6 +124,7 @@ RateLimits compute_rates_impl(Particles<Dim>& P, const Neighbors& nb, const Kern
 
   PositionsView<Dim> X;
   for (int d = 0; d < Dim; ++d) X[d] = P.x[d];
+  const std::span<const std::uint8_t> kind(P.kind);
   const Real m = P.mass;
   const Real h = prm.h;
   const bool use_xsph = prm.xsph_eps > 0;
@@ -149,55 +154,65 @@ RateLimits compute_rates_impl(Particles<Dim>& P, const Neighbors& nb, const Kern
       Real drho = 0;
       Real de = 0;
       Real visc_max = 0;
-      if (!fluid_a && !wall_continuity) {
-        P.drho[i] = 0;
+      if (!fluid_a) {
+        // A wall particle: continuity from its fluid neighbours only (the
+        // search never visits wall-wall pairs), or nothing at all.
+        if (wall_continuity)
+          for_each_neighbor_by_kind<Dim>(
+              nb, X, kind, i, false,
+              [&](std::size_t j, const Vec<Dim>& dx, Real r2) DAMSPH_INLINE {
+                const PairContext<Dim> c = pair_geometry<UseKgc>(P, i, j, va, dx, r2, std::sqrt(r2), kernel, kgc);
+                drho += m * dot(c.vab, c.grad);
+              },
+              [](std::size_t, const Vec<Dim>&, Real) {});
+        P.drho[i] = drho;
         for (int d = 0; d < Dim; ++d) P.acc[d][i] = P.xsph[d][i] = 0;
         continue;
       }
 
-      nb.for_each_neighbor(X, i, [&](std::size_t j, const Vec<Dim>& dx, Real r2) DAMSPH_INLINE {
-        const bool fluid_b = P.kind[j] == fluid;
-        if (!fluid_a && !fluid_b) return;  // static walls exchange nothing
-        if (repulsive && !fluid_b) {
-          acc += prm.repulsive.accel<Dim>(P, j, dx, va - P.vel(j), P.x[vertical_axis<Dim>][i]);
-          return;
-        }
+      // A fluid particle: fluid neighbours (continuity, diffusion,
+      // momentum, XSPH), then wall neighbours (continuity and momentum, or
+      // the repulsive force alone).
+      auto fluid_pair = [&](std::size_t j, const Vec<Dim>& dx, Real r2) DAMSPH_INLINE {
         const Real r = std::sqrt(r2);
         PairContext<Dim> c = pair_geometry<UseKgc>(P, i, j, va, dx, r2, r, kernel, kgc);
         drho += m * dot(c.vab, c.grad);
-        if (!fluid_a) return;
-
         pair_state(c, P, rho_a, c_a, eos, h);
-        if constexpr (Diffusion::active)
-          if (fluid_b) drho += diffusion.drho(c);
-        const Real rho_b = c.rho_b;
-        const Vec<Dim> da = momentum_pair(c, pa, P.p[j] / (rho_b * rho_b), visc);
+        if constexpr (Diffusion::active) drho += diffusion.drho(c);
+        const Vec<Dim> da = momentum_pair(c, pa, P.p[j] * c.inv_rho_b * c.inv_rho_b, visc);
         acc += da;
-        de -= (fluid_b ? 0.5 : 1.0) * dot(da, c.vab);
+        de -= 0.5 * dot(da, c.vab);
         visc_max = std::max(visc_max, std::abs(c.mu));
-        if (use_xsph && fluid_b) {
-          const Real w = m / (0.5 * (rho_a + rho_b)) * kernel.W(r);
+        if (use_xsph) {
+          const Real w = 2 * m * c.inv_rho_sum * kernel.W(r);  // m / rhobar_ab W
           for (int d = 0; d < Dim; ++d) xs[d] -= w * c.vab[d];
         }
-      });
+      };
+      auto wall_pair = [&](std::size_t j, const Vec<Dim>& dx, Real r2) DAMSPH_INLINE {
+        if (repulsive) {
+          acc += prm.repulsive.accel<Dim>(P, j, dx, va - P.vel(j), P.x[vertical_axis<Dim>][i]);
+          return;
+        }
+        PairContext<Dim> c = pair_geometry<UseKgc>(P, i, j, va, dx, r2, std::sqrt(r2), kernel, kgc);
+        drho += m * dot(c.vab, c.grad);
+        pair_state(c, P, rho_a, c_a, eos, h);
+        const Vec<Dim> da = momentum_pair(c, pa, P.p[j] * c.inv_rho_b * c.inv_rho_b, visc);
+        acc += da;
+        de -= dot(da, c.vab);
+        visc_max = std::max(visc_max, std::abs(c.mu));
+      };
+      for_each_neighbor_by_kind<Dim>(nb, X, kind, i, true, fluid_pair, wall_pair);
 
       P.drho[i] = drho;
-      if (fluid_a) {
-        heat += m * de;
-        acc[vertical_axis<Dim>] -= prm.gravity;
-        for (int d = 0; d < Dim; ++d) {
-          P.acc[d][i] = acc[d];
-          P.xsph[d][i] = prm.xsph_eps * xs[d];
-        }
-        const Real f = norm(acc);
-        if (f > 0) dtf = std::min(dtf, std::sqrt(h / f));
-        dtcv = std::min(dtcv, h / (c_a + visc_max));
-      } else {
-        for (int d = 0; d < Dim; ++d) {
-          P.acc[d][i] = 0;
-          P.xsph[d][i] = 0;
-        }
+      heat += m * de;
+      acc[vertical_axis<Dim>] -= prm.gravity;
+      for (int d = 0; d < Dim; ++d) {
+        P.acc[d][i] = acc[d];
+        P.xsph[d][i] = prm.xsph_eps * xs[d];
       }
+      const Real f = norm(acc);
+      if (f > 0) dtf = std::min(dtf, std::sqrt(h / f));
+      dtcv = std::min(dtcv, h / (c_a + visc_max));
     }
     block_heat[blk] = heat;
   }
@@ -223,24 +238,23 @@ namespace detail {
 template <bool UseKgc, int Dim, class Kernel, class Viscosity, class Neighbors>
 std::vector<Vec<Dim>> boundary_forces_impl(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel,
                                            const Viscosity& visc, const TaitEos& eos,
-                                           const KernelCorrection<Dim>* kgc, const std::vector<std::uint8_t>* bodies,
+                                           const KernelCorrection<Dim>* kgc, std::span<const std::uint32_t> targets,
                                            const RepulsiveWall* repulsive) {
   const std::size_t n = P.size();
-  const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) P.p[i] = eos.pressure(P.rho[i]);
-  std::vector<Vec<Dim>> force(n);
+  std::vector<Vec<Dim>> force(targets.size());
   PositionsView<Dim> X;
   for (int d = 0; d < Dim; ++d) X[d] = P.x[d];
+  const std::span<const std::uint8_t> kind(P.kind);
   const Real m = P.mass;
 #pragma omp parallel for schedule(static)
-  for (std::size_t b = 0; b < n; ++b) {
-    if (P.kind[b] == fluid || (bodies && !(*bodies)[P.body[b]])) continue;
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    const std::size_t b = targets[t];
     const Real rho_b = P.rho[b];
     const Real pb = P.p[b] / (rho_b * rho_b);
     Vec<Dim> f{};
-    nb.for_each_neighbor(X, b, [&](std::size_t a, const Vec<Dim>& dx_ba, Real r2) DAMSPH_INLINE {
-      if (P.kind[a] != fluid) return;
+    auto fluid_pair = [&](std::size_t a, const Vec<Dim>& dx_ba, Real r2) DAMSPH_INLINE {
       const Vec<Dim> dx = dx_ba * Real(-1);  // the pair as the fluid particle a sees it
       const Vec<Dim> va = P.vel(a);
       if (repulsive) {  // the reaction to the repulsive acceleration of a
@@ -251,30 +265,29 @@ std::vector<Vec<Dim>> boundary_forces_impl(Particles<Dim>& P, const Neighbors& n
       const Real rho_a = P.rho[a];
       pair_state(c, P, rho_a, eos.sound_speed(rho_a), eos, kernel.h());
       f -= momentum_pair(c, P.p[a] / (rho_a * rho_a), pb, visc) * m;  // reaction on b
-    });
-    force[b] = f;
+    };
+    for_each_neighbor_by_kind<Dim>(nb, X, kind, b, false, fluid_pair, [](std::size_t, const Vec<Dim>&, Real) {});
+    force[t] = f;
   }
   return force;
 }
 }  // namespace detail
 
-// Force the fluid exerts on each boundary particle (N, or N/m in 2D), equal
-// and opposite to the pressure and viscous terms the fluid receives from it
-// in compute_rates() (with repulsive walls: -m_a times the repulsive
-// acceleration of each fluid particle a), evaluated by the same pair
-// functions. Fluid particles get zero. Pressures are refreshed from
-// the current densities. Gather over each boundary particle's fluid
-// neighbours, so the result does not depend on the thread count. With
-// `bodies`, only particles b with (*bodies)[P.body[b]] != 0 are summed.
+// Force the fluid exerts on each boundary particle targets[t] (N, or N/m in
+// 2D), equal and opposite to the pressure and viscous terms the fluid
+// receives from it in compute_rates() (with repulsive walls: -m_a times the
+// repulsive acceleration of each fluid particle a), evaluated by the same
+// pair functions. Pressures are refreshed from the current densities.
+// Gather over each target's fluid neighbours, so the result does not depend
+// on the thread count.
 template <int Dim, class Kernel, class Viscosity, class Neighbors>
 std::vector<Vec<Dim>> boundary_forces(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel,
-                                      Viscosity& visc, const TaitEos& eos,
+                                      Viscosity& visc, const TaitEos& eos, std::span<const std::uint32_t> targets,
                                       const KernelCorrection<Dim>* kgc = nullptr,
-                                      const std::vector<std::uint8_t>* bodies = nullptr,
                                       const RepulsiveWall* repulsive = nullptr) {
   visc.prepare(P, nb, kernel);
-  if (kgc) return detail::boundary_forces_impl<true>(P, nb, kernel, visc, eos, kgc, bodies, repulsive);
-  return detail::boundary_forces_impl<false>(P, nb, kernel, visc, eos, kgc, bodies, repulsive);
+  if (kgc) return detail::boundary_forces_impl<true>(P, nb, kernel, visc, eos, kgc, targets, repulsive);
+  return detail::boundary_forces_impl<false>(P, nb, kernel, visc, eos, kgc, targets, repulsive);
 }
 
 }  // namespace damsph

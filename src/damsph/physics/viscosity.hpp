@@ -40,7 +40,7 @@ class ArtificialViscosity {
   template <int Dim>
   void accumulate(const PairContext<Dim>& p, Vec<Dim>& acc) const {
     if (p.vdotr >= 0) return;
-    const Real pi_ab = -alpha_ * 0.5 * (p.c_a + p.c_b) * p.mu / (0.5 * (p.rho_a + p.rho_b));
+    const Real pi_ab = -alpha_ * (p.c_a + p.c_b) * p.mu * p.inv_rho_sum;  // cbar mu / rhobar
     const Real s = -p.mass_b * pi_ab;
     for (int d = 0; d < Dim; ++d) acc[d] += s * p.grad[d];
   }
@@ -52,19 +52,20 @@ class ArtificialViscosity {
 class LaminarViscosity {
  public:
   static constexpr const char* name = "laminar";
-  LaminarViscosity(Real nu0, Real h) : nu0_(nu0), eta2_(0.01 * h * h) {}
+  // eta^2 = 0.01 h^2 comes with the pair (PairContext::inv_r2_eta2).
+  LaminarViscosity(Real nu0, Real /*h*/) : nu0_(nu0) {}
 
   template <int Dim, class Kernel, class Neighbors>
   void prepare(const Particles<Dim>&, const Neighbors&, const Kernel&) {}
 
   template <int Dim>
   void accumulate(const PairContext<Dim>& p, Vec<Dim>& acc) const {
-    const Real s = p.mass_b * 4 * nu0_ * dot(p.dx, p.grad) / ((p.rho_a + p.rho_b) * (p.r2 + eta2_));
+    const Real s = p.mass_b * 4 * nu0_ * dot(p.dx, p.grad) * p.inv_rho_sum * p.inv_r2_eta2;
     for (int d = 0; d < Dim; ++d) acc[d] += s * p.vab[d];
   }
 
  private:
-  Real nu0_, eta2_;
+  Real nu0_;
 };
 
 class LaminarSps {

@@ -97,6 +97,7 @@ MemoryEstimate estimate(const CaseConfig& c) {
   if (repulsive) P.enable_wall_normals();
   if (moving) P.enable_motion();
   if (c.time.integrator == IntegratorKind::Beeman) P.enable_history();
+  if (c.time.integrator == IntegratorKind::PredictorCorrector) P.enable_step_positions();
   double output = 0;
   for (const auto& f : P.registry.fields())
     if (f.output)
@@ -108,9 +109,10 @@ MemoryEstimate estimate(const CaseConfig& c) {
   // On top of the fields, at different times: the set-up's position lists
   // (with vector growth) or a frame's document (its data, then the file text).
   const double extra = std::max(2.0 * Dim * sizeof(Real), 2 * output);
-  // The cell list: one start index per cell of width 2h over the particle domain.
+  // The cell list: two start indices (fluid and boundary groups) per cell of
+  // width 2h over the particle domain.
   const Box dom = particle_domain<Dim>(c);
-  double cells = 1;
+  double cells = 2;
   for (int d = 0; d < Dim; ++d) cells *= std::ceil((dom.hi[d] - dom.lo[d]) / (2 * c.h)) + 1;
   m.bytes = m.particles() * (m.bytes_per_particle + extra) + cells * sizeof(std::uint32_t);
   return m;

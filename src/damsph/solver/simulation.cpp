@@ -86,6 +86,7 @@ Simulation<Dim>::Simulation(const CaseConfig& c)
   if (c.dimension != Dim) throw std::logic_error("Simulation dimension does not match the case");
   build_particles<Dim>(cfg_, *P_);
   if (std::holds_alternative<Beeman>(integrator_)) P_->enable_history();
+  if (std::visit([](const auto& i) { return i.saves_positions; }, integrator_)) P_->enable_step_positions();
   if (c.physics.kernel_correction) kgc_.emplace();
   floating_mask_.assign(c.obstacles.size() + 2, 0);
   for (std::size_t k = 0; k < c.obstacles.size(); ++k) {
@@ -143,7 +144,7 @@ template <int Dim>
 void Simulation<Dim>::sort_by_cell(bool keep_step_state) {
   PositionsView<Dim> X;
   for (int d = 0; d < Dim; ++d) X[d] = P_->x[d];
-  cells_.build(X, perm_, cell_scratch_);
+  cells_.build(X, perm_, cell_scratch_, P_->kind);
   P_->registry.apply_permutation(perm_, keep_step_state, &cell_scratch_);
 }
 
@@ -164,14 +165,9 @@ RateLimits Simulation<Dim>::evaluate_rates(bool keep_step_state) {
   sort_by_cell(keep_step_state);
   ++evaluations_;
   rates_valid_ = true;
-  return std::visit(
-      [&](const auto& kernel, auto& visc, const auto& diffusion) {
-        if (rate_params_.walls == WallTreatment::Mdbc) mdbc_update<Dim>(*P_, cells_, kernel, cfg_.physics.rho0);
-        if (kgc_) kgc_->prepare(*P_, cells_, kernel);
-        visc.prepare(*P_, cells_, kernel);
-        return compute_rates<Dim>(*P_, cells_, kernel, visc, diffusion, eos_, rate_params_, kgc_ ? &*kgc_ : nullptr);
-      },
-      kernel_, viscosity_, diffusion_);
+  const RateInputs<Dim> in{eos_, rate_params_, cfg_.physics.rho0, kgc_ ? &*kgc_ : nullptr};
+  return std::visit([&](const auto& kernel) { return evaluate_rates_with(kernel, *P_, cells_, viscosity_, diffusion_, in); },
+                    kernel_);
 }
 
 // Sampling reads the state only: its own cell index (the store keeps its
@@ -183,33 +179,56 @@ void Simulation<Dim>::index_for_sampling() {
   if (!sample_cells_) sample_cells_.emplace(lo_of<Dim>(domain_), hi_of<Dim>(domain_), 2 * cfg_.h);
   PositionsView<Dim> X;
   for (int d = 0; d < Dim; ++d) X[d] = P_->x[d];
-  sample_cells_->build(X);
+  // The solver's sort buffers are free between evaluations (each sort
+  // rewrites them): the index borrows them.
+  sample_cells_->build(X, perm_, cell_scratch_, P_->kind);
   refresh_pressure();
 }
 
+// Wall particles whose body passes `bodies` (indexed by particle body id;
+// null: every wall), in store order, so per-body sums keep their order.
 template <int Dim>
-std::vector<Vec<Dim>> Simulation<Dim>::boundary_forces() {
+std::vector<std::uint32_t> Simulation<Dim>::wall_particles(const std::vector<std::uint8_t>* bodies) const {
+  const auto& P = *P_;
+  std::vector<std::uint32_t> t;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (!P.is_fluid(i) && (!bodies || (*bodies)[P.body[i]])) t.push_back(static_cast<std::uint32_t>(i));
+  return t;
+}
+
+template <int Dim>
+std::vector<Vec<Dim>> Simulation<Dim>::sampled_wall_forces(std::span<const std::uint32_t> targets) {
   index_for_sampling();
   if (!sample_visc_) sample_visc_.emplace(viscosity_);
   if (kgc_ && !sample_kgc_) sample_kgc_.emplace();
   const auto& cells = *sample_cells_;
   return std::visit(
-      [&](const auto& kernel, auto& visc) {
+      [&](const auto& kernel) {
         if (sample_kgc_) sample_kgc_->prepare(*P_, cells, kernel);
-        const RepulsiveWall* rep = rate_params_.walls == WallTreatment::Repulsive ? &rate_params_.repulsive : nullptr;
-        return damsph::boundary_forces<Dim>(*P_, cells, kernel, visc, eos_, sample_kgc_ ? &*sample_kgc_ : nullptr,
-                                            nullptr, rep);
+        return boundary_forces_with(kernel, *P_, cells, *sample_visc_, eos_, rate_params_,
+                                    sample_kgc_ ? &*sample_kgc_ : nullptr, targets);
       },
-      kernel_, *sample_visc_);
+      kernel_);
+}
+
+template <int Dim>
+std::vector<Vec<Dim>> Simulation<Dim>::boundary_forces() {
+  const auto targets = wall_particles(nullptr);
+  const auto f = sampled_wall_forces(targets);
+  std::vector<Vec<Dim>> all(P_->size());
+  for (std::size_t t = 0; t < targets.size(); ++t) all[targets[t]] = f[t];
+  return all;
 }
 
 template <int Dim>
 std::vector<BodyLoad> Simulation<Dim>::body_loads() {
-  return sum_loads(boundary_forces());
+  const auto targets = wall_particles(nullptr);
+  return sum_loads(targets, sampled_wall_forces(targets));
 }
 
 template <int Dim>
-std::vector<BodyLoad> Simulation<Dim>::sum_loads(const std::vector<Vec<Dim>>& f) const {
+std::vector<BodyLoad> Simulation<Dim>::sum_loads(std::span<const std::uint32_t> targets,
+                                                 const std::vector<Vec<Dim>>& f) const {
   const auto& P = *P_;
   std::vector<BodyLoad> loads(cfg_.obstacles.size() + 1);
   // Reference points: the tank's interior centre; each obstacle's box centre
@@ -234,12 +253,13 @@ std::vector<BodyLoad> Simulation<Dim>::sum_loads(const std::vector<Vec<Dim>>& f)
     if constexpr (Dim == 3) o[1] = v[1];
     return o;
   };
-  for (std::size_t i = 0; i < P.size(); ++i) {
-    if (P.kind[i] == static_cast<std::uint8_t>(Kind::Fluid) || P.body[i] < 1) continue;
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    const std::size_t i = targets[t];
+    if (P.body[i] < 1) continue;
     const std::size_t k = P.body[i] - 1u;
     Vec<Dim> r;
     for (int d = 0; d < Dim; ++d) r[d] = P.x[d][i] - ref[k][d];
-    const auto F = to3(f[i]), R = to3(r);
+    const auto F = to3(f[t]), R = to3(r);
     auto& L = loads[k];
     for (std::size_t d = 0; d < 3; ++d) L.force[d] += F[d];
     L.moment[0] += R[1] * F[2] - R[2] * F[1];
@@ -324,16 +344,16 @@ StepInfo Simulation<Dim>::step() {
 template <int Dim>
 void Simulation<Dim>::advance_floating(Real dt) {
   refresh_pressure();
+  const auto targets = wall_particles(&floating_mask_);
   const auto f = std::visit(
-      [&](const auto& kernel, auto& visc) {
-        const RepulsiveWall* rep = rate_params_.walls == WallTreatment::Repulsive ? &rate_params_.repulsive : nullptr;
-        return damsph::boundary_forces<Dim>(*P_, cells_, kernel, visc, eos_, kgc_ ? &*kgc_ : nullptr, &floating_mask_,
-                                            rep);
+      [&](const auto& kernel) {
+        return boundary_forces_with(kernel, *P_, cells_, viscosity_, eos_, rate_params_, kgc_ ? &*kgc_ : nullptr,
+                                    targets);
       },
-      kernel_, viscosity_);
+      kernel_);
   // Only the floating bodies' particles carry forces here; their moments
   // are about the centres of mass.
-  const auto loads = sum_loads(f);
+  const auto loads = sum_loads(targets, f);
   for (std::size_t b = 0; b < floating_.size(); ++b) {
     auto mid = floating_[b];
     const auto& L = loads[floating_[b].obstacle + 1];

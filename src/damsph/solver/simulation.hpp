@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <variant>
 #include <vector>
@@ -21,16 +22,9 @@
 #include "damsph/physics/rates.hpp"
 #include "damsph/physics/viscosity.hpp"
 #include "damsph/solver/floating.hpp"
+#include "damsph/solver/pair_loops.hpp"
 
 namespace damsph {
-
-// Physics options, chosen once per run. Adding an option = adding a type
-// to one of these variants (and its tests); the pair loop is shared and
-// one std::visit per force evaluation picks the instantiation.
-template <int Dim>
-using KernelOption = std::variant<Wendland<Dim>, CubicSpline<Dim>, Quadratic<Dim>, Gaussian<Dim>>;
-using ViscosityOption = std::variant<ArtificialViscosity, LaminarViscosity, LaminarSps>;
-using DiffusionOption = std::variant<NoDiffusion, MolteniColagrossi, Fourtakas>;
 
 enum class DtLimit { Force, Viscous };
 
@@ -152,7 +146,10 @@ class Simulation {
   void advance_floating(Real dt);
   // Per-particle forces summed per body (index 0 the tank, k + 1 obstacle k),
   // with moments about each body's reference point (see body_loads).
-  std::vector<BodyLoad> sum_loads(const std::vector<Vec<Dim>>& f) const;
+  std::vector<BodyLoad> sum_loads(std::span<const std::uint32_t> targets, const std::vector<Vec<Dim>>& f) const;
+  std::vector<std::uint32_t> wall_particles(const std::vector<std::uint8_t>* bodies) const;
+  // The fluid's force on each of `targets` (wall particles), read-only.
+  std::vector<Vec<Dim>> sampled_wall_forces(std::span<const std::uint32_t> targets);
 
   std::vector<std::uint32_t> perm_, cell_scratch_;
   std::optional<KernelCorrection<Dim>> kgc_;  // when physics.kernel_correction
