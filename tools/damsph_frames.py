@@ -15,25 +15,41 @@ def read_case(run_dir):
 
 
 def frame_list(run_dir):
-    """[(time, path)] from frames.pvd, in time order."""
+    """[(time, {block: path})] from frames.pvd, in time order. Each frame is
+    a fluid and a walls file, the two parts (blocks) of one timestep."""
     root = ET.parse(os.path.join(run_dir, "frames.pvd")).getroot()
-    out = [(float(d.get("timestep")), os.path.join(run_dir, d.get("file"))) for d in root.iter("DataSet")]
-    return sorted(out)
+    frames = {}
+    for d in root.iter("DataSet"):
+        t = float(d.get("timestep"))
+        frames.setdefault(t, {})[d.get("name") or d.get("part")] = os.path.join(run_dir, d.get("file"))
+    return sorted(frames.items())
 
 
-def read_frame(path):
-    """dict of numpy arrays: points (N,3) and every point-data array."""
+def _read_vtu(path):
     r = vtk.vtkXMLUnstructuredGridReader()
     r.SetFileName(path)
     r.Update()
     grid = r.GetOutput()
-    if grid is None or grid.GetNumberOfPoints() == 0:
-        raise RuntimeError(f"{path}: no points read")
-    data = {"points": vtk_to_numpy(grid.GetPoints().GetData())}
+    if grid is None or r.GetErrorCode() != 0:
+        raise RuntimeError(f"{path}: not a readable VTU file")
+    data = {"points": vtk_to_numpy(grid.GetPoints().GetData()) if grid.GetPoints() else np.zeros((0, 3))}
     pd = grid.GetPointData()
     for i in range(pd.GetNumberOfArrays()):
         data[pd.GetArrayName(i)] = vtk_to_numpy(pd.GetArray(i))
     return data
+
+
+def read_frame(source, blocks=None):
+    """dict of numpy arrays: points (N,3) and every point-data array.
+    `source` is one .vtu path (geometry.vtu) or a frame's {block: path} from
+    frame_list, whose blocks (all, or those named in `blocks`) are joined in
+    file order: the fluid first, then the walls."""
+    paths = [source] if isinstance(source, str) else [p for b, p in source.items() if blocks is None or b in blocks]
+    parts = [_read_vtu(p) for p in paths]
+    parts = [p for p in parts if len(p["points"])] or parts[:1]
+    if not parts or len(parts[0]["points"]) == 0:
+        raise RuntimeError(f"{source}: no points read")
+    return {k: np.concatenate([p[k] for p in parts]) for k in parts[0]}
 
 
 def depth_profile(frame, case, bin_width=None):

@@ -56,7 +56,7 @@ def main():
         fig.colorbar(sc, ax=ax, label="|v| (m/s)")
     ax = axes[-1]
     for t, path in chosen:
-        x, h = dfr.depth_profile(dfr.read_frame(path), case)
+        x, h = dfr.depth_profile(dfr.read_frame(path, blocks=("fluid",)), case)
         line, = ax.plot(x, h, label=f"damsph t = {t:.2f} s")
         if a.ritter and case.get("fluid"):
             blk = case["fluid"][0]

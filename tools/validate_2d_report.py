@@ -181,7 +181,7 @@ def front_series(run):
     stop = min([o["min"][0] for o in case.get("obstacle", []) if "min" in o] or [case["tank"]["max"][0]])
     ts, xs = [], []
     for t, path in dfr.frame_list(run["folder"]):
-        fr = dfr.read_frame(path)
+        fr = dfr.read_frame(path, blocks=("fluid",))
         xf = front_position(fr["points"][fr["kind"] == 0, 0], x_start, dx)
         if xf >= stop - dx:
             break

@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
-"""VTU frames read back with VTK's XML reader (as ParaView does): point
-count, fields and values match what damsph wrote (summary.json, series)."""
+"""VTU frames read back with VTK's XML reader (as ParaView does): each frame
+is a fluid and a walls file, two named parts of one timestep in frames.pvd;
+point counts, fields and values match what damsph wrote (summary.json,
+series)."""
 import json
 import os
 import subprocess
@@ -55,15 +57,30 @@ for dim, lo, hi, fhi, dx in [(2, [0.0, 0.0], [0.4, 0.2], [0.1, 0.1], 0.01),
         frames = dfr.frame_list(out)
         check(len(frames) == 4, f"{dim}D: 4 frames listed in frames.pvd (got {len(frames)})")
         check(abs(frames[-1][0] - 0.03) < 1e-9, f"{dim}D: last frame at t = 0.03 s")
-        for t, path in frames:
-            f = dfr.read_frame(path)
-            check(f["points"].shape == (n, 3), f"{dim}D t={t:.3f}: {n} points")
-            for name, comps in [("velocity", 3), ("density", 1), ("pressure", 1), ("kind", 1), ("id", 1)]:
+        check(all(list(parts) == ["fluid", "walls"] for _, parts in frames),
+              f"{dim}D: every timestep has two parts, the blocks 'fluid' and 'walls'")
+        check([os.path.relpath(p, out) for p in frames[1][1].values()] ==
+              ["frames/fluid_00001.vtu", "frames/walls_00001.vtu"], f"{dim}D: frame 1's files")
+        ids0 = None
+        for t, parts in frames:
+            fl, wa = dfr.read_frame(parts["fluid"]), dfr.read_frame(parts["walls"])
+            nf, nw = summary["fluid_particles"], summary["boundary_particles"]
+            check(fl["points"].shape == (nf, 3), f"{dim}D t={t:.3f}: fluid file holds the {nf} fluid particles")
+            check(wa["points"].shape == (nw, 3), f"{dim}D t={t:.3f}: walls file holds the {nw} wall particles")
+            check(np.all(fl["kind"] == 0) and np.all(fl["body"] == 0), f"{dim}D t={t:.3f}: only fluid in the fluid file")
+            check(np.all(wa["kind"] == 1) and np.all(wa["body"] >= 1), f"{dim}D t={t:.3f}: only walls in the walls file")
+            # Together they are every particle once: ids of fluid and walls never meet.
+            ids = np.concatenate([fl["id"], wa["id"]])
+            check(len(np.unique(ids)) == n and ids.max() == n - 1, f"{dim}D t={t:.3f}: ids 0..{n - 1}, each once")
+            if ids0 is None:
+                ids0 = (set(fl["id"]), set(wa["id"]))
+            check((set(fl["id"]), set(wa["id"])) == ids0, f"{dim}D t={t:.3f}: the same particles in each file")
+            f = dfr.read_frame(parts)
+            check(f["points"].shape == (n, 3), f"{dim}D t={t:.3f}: {n} points in the joined frame")
+            for name, comps in [("velocity", 3), ("density", 1), ("pressure", 1), ("kind", 1), ("id", 1), ("body", 1)]:
                 a = f.get(name)
                 shape_ok = a is not None and a.shape[0] == n and (a.ndim == 1 if comps == 1 else a.shape[1] == comps)
                 check(shape_ok, f"{dim}D t={t:.3f}: field {name} with {comps} component(s)")
-            check(len(np.unique(f["id"])) == n, f"{dim}D: ids unique")
-            check(int((f["kind"] == 0).sum()) == summary["fluid_particles"], f"{dim}D: fluid count matches summary")
             check(np.all((f["density"] > 900) & (f["density"] < 1100)), f"{dim}D: densities near 1000 kg/m^3")
             if dim == 2:
                 check(np.all(f["points"][:, 1] == 0.0), "2D: written in the x-z plane (y = 0)")

@@ -119,7 +119,8 @@ TEST(Cli, ForceReplacesARunFolderOrAnEmptyOne) {
   EXPECT_TRUE(fs::exists(out / "series.csv"));
   EXPECT_TRUE(fs::exists(out / "damsph.log"));
   EXPECT_TRUE(fs::exists(out / "case.toml"));
-  EXPECT_TRUE(fs::exists(out / "frames/frame_00002.vtu"));
+  EXPECT_TRUE(fs::exists(out / "frames/fluid_00002.vtu"));
+  EXPECT_TRUE(fs::exists(out / "frames/walls_00002.vtu"));
 
   const auto empty = dir / "empty";
   fs::create_directories(empty);
@@ -192,7 +193,8 @@ TEST(Cli, UnstableRunStopsWithExitThreeAndAReason) {
   EXPECT_NE(summary.find("density"), std::string::npos) << summary;
   // The frames written before the stop are complete files listed in the series.
   const std::string pvd = read(out / "frames.pvd");
-  EXPECT_NE(pvd.find("frame_00000.vtu"), std::string::npos);
+  EXPECT_NE(pvd.find("frames/fluid_00000.vtu"), std::string::npos);
+  EXPECT_NE(pvd.find("frames/walls_00000.vtu"), std::string::npos);
   for (const auto& e : fs::directory_iterator(out / "frames"))
     EXPECT_EQ(e.path().extension(), ".vtu") << "temporary file left: " << e.path();
 }

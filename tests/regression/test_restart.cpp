@@ -125,7 +125,7 @@ void expect_same_outputs(const fs::path& a, const fs::path& b) {
     if (e.is_regular_file() && rel.string().rfind("checkpoints", 0) != 0)
       EXPECT_TRUE(fs::exists(a / rel)) << rel << " only in the restarted run";
   }
-  EXPECT_GE(n, 12u);  // 7 frames, pvd, 5 CSVs, 3 profiles, case.toml
+  EXPECT_GE(n, 12u);  // 7 frames (fluid and walls files), pvd, 5 CSVs, 3 profiles, case.toml
   EXPECT_EQ(figures(a), figures(b));
 }
 
@@ -221,6 +221,7 @@ TEST(Restart, ChangedCaseOrOtherKeysAreRefusedAndNothingIsWritten) {
   EXPECT_EQ(res.code, 2) << res.output;
   EXPECT_NE(res.output.find("time.cfl"), std::string::npos) << res.output;
   // An edited case.toml no longer matches the checkpoint.
+  fs::copy_file(run / "case.toml", run / "case.toml.orig");
   auto text = read(run / "case.toml");
   const auto at = text.find("cfl = ");
   ASSERT_NE(at, std::string::npos);
@@ -229,6 +230,13 @@ TEST(Restart, ChangedCaseOrOtherKeysAreRefusedAndNothingIsWritten) {
   res = sh("$D resume " + run.string() + " --quiet");
   EXPECT_EQ(res.code, 2) << res.output;
   EXPECT_NE(res.output.find("changed since checkpoint"), std::string::npos) << res.output;
+  EXPECT_EQ(read(run / "series.csv"), series) << "a refused resume wrote output";
+  // A frame the checkpoint lists is gone: the series would name a missing file.
+  fs::copy_file(run / "case.toml.orig", run / "case.toml", fs::copy_options::overwrite_existing);
+  fs::remove(run / "frames/walls_00000.vtu");
+  res = sh("$D resume " + run.string() + " --quiet");
+  EXPECT_EQ(res.code, 2) << res.output;
+  EXPECT_NE(res.output.find("walls_00000.vtu' is missing"), std::string::npos) << res.output;
   EXPECT_EQ(read(run / "series.csv"), series) << "a refused resume wrote output";
   // No checkpoint at all.
   fs::remove_all(run / "checkpoints");
@@ -260,8 +268,13 @@ TEST_P(OutputSettings, GiveTheSameSolution) {
         << key;
   }
   // The final frame (a: frame 5 at 0.05 s; b: frame 2 at 0.05 s) bit for bit.
-  EXPECT_TRUE(read(a / "frames/frame_00005.vtu") == read(b / "frames/frame_00002.vtu")) << "final frames differ";
-  EXPECT_FALSE(fs::exists(c / "frames/frame_00000.vtu"));
+  for (const char* part : {"fluid", "walls"}) {
+    const auto fa = a / "frames" / (std::string(part) + "_00005.vtu");
+    const auto fb = b / "frames" / (std::string(part) + "_00002.vtu");
+    ASSERT_TRUE(fs::exists(fa) && fs::exists(fb)) << part;
+    EXPECT_TRUE(read(fa) == read(fb)) << "final " << part << " frames differ";
+  }
+  EXPECT_TRUE(fs::is_empty(c / "frames"));
   // The last series row (written at the end time by each run).
   auto last_row = [](const fs::path& run) {
     auto text = read(run / "series.csv");

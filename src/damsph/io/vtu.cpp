@@ -36,47 +36,73 @@ Array real_array(const std::string& name, const std::vector<std::vector<Real>*>&
   return a;
 }
 
-// Values [i0, i1) of `a` into buf (bytes), in file order.
+// Whether store index i belongs in the file.
+struct Pick {
+  ParticleSet which;
+  const std::vector<std::uint8_t>& kind;
+  bool operator()(std::size_t i) const {
+    if (which == ParticleSet::All) return true;
+    return (kind[i] == static_cast<std::uint8_t>(Kind::Fluid)) == (which == ParticleSet::Fluid);
+  }
+};
+
+// The values of the picked particles among store indices [i0, i1) of a
+// stored array into buf (bytes), in file order; returns the byte count.
 template <int Dim>
-std::size_t fill(const Array& a, std::size_t i0, std::size_t i1, std::vector<char>& buf) {
-  const std::size_t bytes = (i1 - i0) * static_cast<std::size_t>(a.components) * a.value_bytes;
-  buf.resize(bytes);
+std::size_t fill_stored(const Array& a, const Pick& pick, std::size_t i0, std::size_t i1, std::vector<char>& buf) {
+  buf.resize((i1 - i0) * static_cast<std::size_t>(a.components) * a.value_bytes);
   char* out = buf.data();
   if (a.real[0]) {
     auto* o = reinterpret_cast<double*>(out);
-    if (a.components == 1) {
-      for (std::size_t i = i0; i < i1; ++i) *o++ = (*a.real[0])[i];
-    } else {
-      for (std::size_t i = i0; i < i1; ++i) {
-        // 2D (x, z) -> (x, 0, z); 3D as is.
-        if (Dim == 2) {
-          *o++ = (*a.real[0])[i];
-          *o++ = 0.0;
-          *o++ = (*a.real[1])[i];
-        } else {
-          for (int d = 0; d < 3; ++d) *o++ = (*a.real[d])[i];
-        }
+    for (std::size_t i = i0; i < i1; ++i) {
+      if (!pick(i)) continue;
+      if (a.components == 1) {
+        *o++ = (*a.real[0])[i];
+      } else if (Dim == 2) {  // (x, z) -> (x, 0, z)
+        *o++ = (*a.real[0])[i];
+        *o++ = 0.0;
+        *o++ = (*a.real[1])[i];
+      } else {
+        for (int d = 0; d < 3; ++d) *o++ = (*a.real[d])[i];
       }
     }
-  } else if (a.raw) {
-    std::memcpy(out, static_cast<const char*>(a.raw) + i0 * a.value_bytes, bytes);
-  } else {
-    for (std::size_t i = i0; i < i1; ++i) {
-      if (a.gen == Array::Gen::Vertex) {
-        out[i - i0] = 1;  // VTK_VERTEX
-      } else {
-        const auto v = static_cast<std::int64_t>(a.gen == Array::Gen::Index ? i : i + 1);
-        std::memcpy(out + (i - i0) * 8, &v, 8);
-      }
+    return static_cast<std::size_t>(reinterpret_cast<char*>(o) - out);
+  }
+  const auto* src = static_cast<const char*>(a.raw);
+  if (pick.which == ParticleSet::All) {
+    std::memcpy(out, src + i0 * a.value_bytes, (i1 - i0) * a.value_bytes);
+    return (i1 - i0) * a.value_bytes;
+  }
+  char* o = out;
+  for (std::size_t i = i0; i < i1; ++i)
+    if (pick(i)) {
+      std::memcpy(o, src + i * a.value_bytes, a.value_bytes);
+      o += a.value_bytes;
+    }
+  return static_cast<std::size_t>(o - out);
+}
+
+// Cells [k0, k1) of a generated cell array (one vertex per point).
+std::size_t fill_cells(const Array& a, std::size_t k0, std::size_t k1, std::vector<char>& buf) {
+  buf.resize((k1 - k0) * a.value_bytes);
+  char* out = buf.data();
+  for (std::size_t k = k0; k < k1; ++k) {
+    if (a.gen == Array::Gen::Vertex) {
+      out[k - k0] = 1;  // VTK_VERTEX
+    } else {
+      const auto v = static_cast<std::int64_t>(a.gen == Array::Gen::Index ? k : k + 1);
+      std::memcpy(out + (k - k0) * 8, &v, 8);
     }
   }
-  return bytes;
+  return buf.size();
 }
 }  // namespace
 
 template <int Dim>
-void write_vtu(const std::filesystem::path& path, const Particles<Dim>& P, double time) {
-  const std::size_t n = P.size();
+void write_vtu(const std::filesystem::path& path, const Particles<Dim>& P, double time, ParticleSet which) {
+  const Pick pick{which, P.kind};
+  std::size_t n = 0;  // points in this file
+  for (std::size_t i = 0; i < P.size(); ++i) n += pick(i) ? 1 : 0;
   std::vector<Array> points, fields, cells;
   points.push_back(real_array<Dim>("Points", std::get<0>(P.registry.find("position")->components)));
   for (const auto& f : P.registry.fields()) {
@@ -150,8 +176,12 @@ void write_vtu(const std::filesystem::path& path, const Particles<Dim>& P, doubl
       for (const auto& a : *group) {
         const std::uint64_t bytes = a.bytes(n);
         f.write(reinterpret_cast<const char*>(&bytes), sizeof bytes);
-        for (std::size_t i0 = 0; i0 < n; i0 += chunk) {
-          const std::size_t len = fill<Dim>(a, i0, std::min(n, i0 + chunk), buf);
+        // Stored arrays walk the whole store and keep the picked particles;
+        // cell arrays are generated for the n points.
+        const std::size_t end = group == &cells ? n : P.size();
+        for (std::size_t i0 = 0; i0 < end; i0 += chunk) {
+          const std::size_t i1 = std::min(end, i0 + chunk);
+          const std::size_t len = group == &cells ? fill_cells(a, i0, i1, buf) : fill_stored<Dim>(a, pick, i0, i1, buf);
           f.write(buf.data(), static_cast<std::streamsize>(len));
         }
       }
@@ -162,17 +192,21 @@ void write_vtu(const std::filesystem::path& path, const Particles<Dim>& P, doubl
   std::filesystem::rename(tmp, path);
 }
 
-void PvdSeries::add(double time, const std::string& relative_file) {
-  frames_.emplace_back(time, relative_file);
+void PvdSeries::add(double time, std::vector<PvdPart> parts) {
+  frames_.emplace_back(time, std::move(parts));
   std::string s = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
                   "  <Collection>\n";
-  for (const auto& [t, f] : frames_)
-    s += fmt::format("    <DataSet timestep=\"{:.9g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", t, f);
+  // Parts of one timestep become the blocks of a multiblock in ParaView,
+  // named by `name`.
+  for (const auto& [t, ps] : frames_)
+    for (std::size_t k = 0; k < ps.size(); ++k)
+      s += fmt::format("    <DataSet timestep=\"{:.9g}\" group=\"\" part=\"{}\" name=\"{}\" file=\"{}\"/>\n", t, k,
+                       ps[k].name, ps[k].file);
   s += "  </Collection>\n</VTKFile>\n";
   write_file_atomic(pvd_, s);
 }
 
-template void write_vtu<2>(const std::filesystem::path&, const Particles<2>&, double);
-template void write_vtu<3>(const std::filesystem::path&, const Particles<3>&, double);
+template void write_vtu<2>(const std::filesystem::path&, const Particles<2>&, double, ParticleSet);
+template void write_vtu<3>(const std::filesystem::path&, const Particles<3>&, double, ParticleSet);
 
 }  // namespace damsph

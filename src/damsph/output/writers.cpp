@@ -64,10 +64,23 @@ FluidTotals fluid_totals(const Simulation<Dim>& sim) {
   return e;
 }
 
+std::vector<PvdPart> frame_parts(std::size_t k) {
+  return {{"fluid", fmt::format("frames/fluid_{:05d}.vtu", k)}, {"walls", fmt::format("frames/walls_{:05d}.vtu", k)}};
+}
+
 template <int Dim>
 RunWriters<Dim>::RunWriters(const CaseConfig& c, const fs::path& out, const CsvLengths* resume,
                             const std::vector<double>& frame_times)
     : c_(c), out_(out), pvd_(out / "frames.pvd") {
+  // The frame series as checkpointed (frames written after it are written
+  // again). Its files must be there, checked before any CSV is cut back: a
+  // folder whose frames were removed or are laid out otherwise would get a
+  // series naming missing files.
+  for (std::size_t k = 0; k < frame_times.size(); ++k)
+    for (const auto& part : frame_parts(k))
+      if (!fs::is_regular_file(out / part.file))
+        throw OutputError(fmt::format("'{}' is missing; the checkpoint lists {} frames (the run folder was changed)",
+                                      (out / part.file).string(), frame_times.size()));
   for (const auto& pc : c.probes) {
     Vec<Dim> x;
     for (int d = 0; d < Dim; ++d) x[d] = pc.at[static_cast<std::size_t>(d)];
@@ -98,9 +111,8 @@ RunWriters<Dim>::RunWriters(const CaseConfig& c, const fs::path& out, const CsvL
     open(probes_, "probes.csv", "time_s,probe,vx_m_per_s,vy_m_per_s,vz_m_per_s,p_Pa,fraction,wet\n",
          resume ? resume->probes : 0);
   if (!c.gauges.empty()) open(gauges_, "gauges.csv", gauge_header(c), resume ? resume->gauges : 0);
-  // The frame series as checkpointed (frames written after it are written again).
   for (std::size_t k = 0; k < frame_times.size(); ++k) {
-    pvd_.add(frame_times[k], fmt::format("frames/frame_{:05d}.vtu", k));
+    pvd_.add(frame_times[k], frame_parts(k));
     frame_times_.push_back(frame_times[k]);
   }
 }
@@ -199,10 +211,11 @@ std::uint32_t RunWriters<Dim>::profiles(const Simulation<Dim>& sim, std::uint32_
 
 template <int Dim>
 void RunWriters<Dim>::frame(Simulation<Dim>& sim) {
-  const std::string name = fmt::format("frames/frame_{:05d}.vtu", frame_times_.size());
+  auto parts = frame_parts(frame_times_.size());
   sim.refresh_pressure();
-  write_vtu<Dim>(out_ / name, sim.particles(), sim.time());
-  pvd_.add(sim.time(), name);
+  write_vtu<Dim>(out_ / parts[0].file, sim.particles(), sim.time(), ParticleSet::Fluid);
+  write_vtu<Dim>(out_ / parts[1].file, sim.particles(), sim.time(), ParticleSet::Walls);
+  pvd_.add(sim.time(), std::move(parts));
   frame_times_.push_back(sim.time());
 }
 

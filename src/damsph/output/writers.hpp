@@ -43,6 +43,11 @@ struct FluidTotals {
 template <int Dim>
 FluidTotals fluid_totals(const Simulation<Dim>& sim);
 
+// The files of frame k relative to the run folder, as frames.pvd lists
+// them: frames/fluid_NNNNN.vtu (block "fluid") and frames/walls_NNNNN.vtu
+// (block "walls", the tank and every obstacle).
+std::vector<PvdPart> frame_parts(std::size_t k);
+
 // The CSV files of a run and their checkpointed lengths (0: not written).
 struct CsvLengths {
   std::uint64_t series = 0, forces = 0, bodies = 0, probes = 0, gauges = 0;

@@ -183,9 +183,9 @@ RunState read_checkpoint(const fs::path& path, Simulation<Dim>& sim) {
 void remove_after_checkpoint(const fs::path& out, const RunState& st) {
   std::error_code ec;
   for (std::size_t k = st.frame_times.size();; ++k) {
-    const auto f = out / "frames" / fmt::format("frame_{:05d}.vtu", k);
-    if (!fs::exists(f, ec)) break;
-    fs::remove(f, ec);
+    bool any = false;
+    for (const auto& part : frame_parts(k)) any = fs::remove(out / part.file, ec) || any;
+    if (!any) break;
   }
   for (std::size_t k = st.schedule.next_profile;; ++k) {
     const auto f = out / "profiles" / fmt::format("profile_{:02d}.csv", k);
