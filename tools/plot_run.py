@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Plot a damsph run: particle snapshots coloured by speed and the water
 depth along the flume at several times (optionally against Ritter's
-dry-bed dam-break solution). Writes RUN/free_surface.png."""
+dry-bed dam-break solution). 3D runs are seen along y, with the obstacles
+and the tank's outline (not its side walls). Writes RUN/free_surface.png."""
 import argparse
 import os
 import sys
@@ -45,14 +46,23 @@ def main():
         fluid = f["kind"] == 0
         zc = 2 if dim == 3 or p.shape[1] == 3 else 1
         speed = np.linalg.norm(v, axis=1)
-        ax.scatter(p[~fluid, 0], p[~fluid, zc], s=0.3, c="0.4", linewidths=0)
+        if dim == 2:
+            ax.scatter(p[~fluid, 0], p[~fluid, zc], s=0.3, c="0.4", linewidths=0)
         sc = ax.scatter(p[fluid, 0], p[fluid, zc], s=0.5, c=speed[fluid], cmap="viridis", linewidths=0,
                         vmin=0, vmax=max(speed.max(), 1e-6))
+        if dim == 3:
+            # Seen along y the tank's side walls would cover the whole view: the
+            # tank is its outline, and the obstacles (body 2 + k) go on top,
+            # translucent, so both they and the water around them show.
+            ax.plot([lo[0], lo[0], hi[0], hi[0]], [hi[2], lo[2], lo[2], hi[2]], color="0.4", lw=0.8)
+            solid = f["body"] >= 2
+            ax.scatter(p[solid, 0], p[solid, zc], s=2.0, c="0.25", alpha=0.35, linewidths=0)
         ax.set_xlim(lo[0] - 0.02 * (hi[0] - lo[0]), hi[0] + 0.02 * (hi[0] - lo[0]))
         ax.set_ylim(lo[-1] - 0.01, hi[-1])
         ax.set_aspect("auto")
         ax.set_ylabel("z (m)")
-        ax.set_title(f"{case['case']['name']}: t = {t:.3f} s" + (" (all y)" if dim == 3 else ""), fontsize=9)
+        ax.set_title(f"{case['case']['name']}: t = {t:.3f} s" + (" (all y; obstacles grey)" if dim == 3 else ""),
+                     fontsize=9)
         fig.colorbar(sc, ax=ax, label="|v| (m/s)")
     ax = axes[-1]
     for t, path in chosen:
