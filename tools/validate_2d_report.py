@@ -40,6 +40,7 @@ import numpy as np  # noqa: E402
 
 TOOLS = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, TOOLS)
+import comparison_checks as cc  # noqa: E402
 import dam_break_refs as refs  # noqa: E402
 import profile_errors as pe  # noqa: E402
 import report_page as rp  # noqa: E402
@@ -420,40 +421,11 @@ def nan_to_none(o):
     return o
 
 
-MIN_WET_BED_ROWS = 2  # particle rows below which a wet bed is not resolved
-
-
 def comparison_warnings(runs):
-    """What makes a comparison say little, one sentence each: two runs of one
-    resolution series at the same dx (an override such as `--set
-    particles.dx=...` made them equal, so the series compares a run with
-    itself), and a wet bed thinner than MIN_WET_BED_ROWS particle rows."""
-    warnings = []
-    series = {}
-    for r in runs:
-        if r["case"] and r["meta"].get("series"):
-            series.setdefault(r["meta"]["series"], []).append(r)
-    for name, rs in sorted(series.items()):
-        by_dx = {}
-        for r in rs:
-            by_dx.setdefault(dx_of(r), []).append(r["name"])
-        for dx, names in sorted(by_dx.items()):
-            if len(names) > 1:
-                warnings.append(f"series {name}: {', '.join(names)} all have dx = {dx:g} m (an override made "
-                                "the spacings equal?): comparing them compares a run with itself, and the "
-                                "errors against dx show no convergence")
-    for r in runs:
-        if not r["case"]:
-            continue
-        depth = (r["case"].get("wet_bed") or {}).get("depth", 0.0) or 0.0
-        dx = dx_of(r)
-        if depth > 0 and dx > 0 and depth / dx < MIN_WET_BED_ROWS - 1e-9:
-            rows = depth / dx
-            plural = "" if rows == 1 else "s"
-            warnings.append(f"{r['name']}: the wet bed ({depth:g} m) is {rows:.2g} particle row{plural} at "
-                            f"dx = {dx:g} m, fewer than {MIN_WET_BED_ROWS}: the spacing cannot resolve it, so "
-                            "its comparison with Stoker's solution says little")
-    return warnings
+    """Runs of one resolution series at the same dx, and water the spacing
+    cannot resolve (comparison_checks.py, shared with the 3D report)."""
+    return cc.comparison_warnings([{"name": r["name"], "series": r["meta"].get("series"), "case": r["case"]}
+                                   for r in runs], "Stoker's solution")
 
 
 def main():

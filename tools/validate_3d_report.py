@@ -21,6 +21,7 @@ Force measures (documented in docs/validation.md):
              experiment binned on 0.01 s, over 0.3 <= t <= 1.5 s.
 """
 import csv
+from html import escape
 import json
 import os
 import sys
@@ -28,6 +29,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import comparison_checks as cc  # noqa: E402
 import report_page as rp  # noqa: E402
 import matplotlib  # noqa: E402
 
@@ -212,6 +214,8 @@ def plot_slices(run_dir, png, title):
 
     case = dfr.read_case(run_dir)
     dx = case["particles"]["dx"]
+    if not os.path.exists(os.path.join(run_dir, "frames.pvd")):  # a run with output.frames = false
+        return False
     frames = dfr.frame_list(run_dir)
     picks = []
     for ts in SNAP_TIMES:
@@ -262,7 +266,7 @@ def main(out):
         suite = json.load(f)
     te, Fe = experiment_force()
     exp_peak, exp_tpeak = experiment_peak()
-    rows, problems = [], []
+    rows, problems, checked = [], [], []
     by_shape = {}
     for r in suite["runs"]:
         meta = r.get("meta", {})
@@ -273,6 +277,8 @@ def main(out):
             import damsph_frames as dfr
 
             case = dfr.read_case(d)
+            # The runs of one shape and settings are its resolution series (force_<shape>.png).
+            checked.append({"name": r["name"], "series": f"{row['shape']} {row['settings']}", "case": case})
             row["dx_m"] = case["particles"]["dx"]
             t, fx, fy = read_body_force(os.path.join(d, "forces.csv"))
             if len(t) < 3:
@@ -347,7 +353,7 @@ def main(out):
                "experiment": dict({"peak_N": exp_peak, "t_peak_s": exp_tpeak,
                                    "note": "binned mean of both digitisations, 0.02 s bins"}, **experiment_measures()),
                "study": STUDY, "smooth_s": SMOOTH, "rms_window_s": list(RMS_WINDOW), "runs": rows,
-               "problems": problems}
+               "problems": problems, "warnings": cc.comparison_warnings(checked, "the experiment")}
     with open(os.path.join(out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1)
 
@@ -382,9 +388,14 @@ def main(out):
             "column the lowest).</p>", "".join(table)]
     if problems:
         html.append("<h2>Problems</h2><ul>" + "".join(f"<li>{p}</li>" for p in problems) + "</ul>")
+    html.append("<h2>Comparisons that say little</h2><ul>"
+                + ("".join(f"<li class=warn>{escape(w)}</li>" for w in summary["warnings"]) or "<li>none</li>")
+                + "</ul>")
     for p in pngs:
         html.append(f"<h3>{p}</h3><img src='{p}' style='max-width:100%'>")
     rp.write_page(os.path.join(out, "report.html"), "damsph validate 3d", html)
+    for w in summary["warnings"]:
+        print("validate_3d_report: warning: " + w, file=sys.stderr)
     print(f"validate 3d report: {len(rows)} runs, {len(problems)} problems")
     for r in rows:
         if "peak_N" in r:
