@@ -40,6 +40,26 @@ target_compile_definitions(validation_full_tests PRIVATE DAMSPH_FULL_VALIDATION=
 
 # Reading frames back as ParaView would (VTK's own reader), in Debian's Python.
 find_program(DAMSPH_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+
+# The C++ examples of docs/ARCHITECTURE.md compile against the library's
+# headers, with the library's include paths, definitions and options (those
+# of its dependencies included; the compiler's own include folders are left
+# out, and OpenMP's flag, a per-language option, is given here); see
+# tests/doc_examples.py.
+if(DAMSPH_PYTHON)
+  set(doc_inc "$<TARGET_PROPERTY:damsph_core,INCLUDE_DIRECTORIES>")
+  set(doc_def "$<TARGET_PROPERTY:damsph_core,COMPILE_DEFINITIONS>")
+  add_test(NAME doc_examples
+           COMMAND ${DAMSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/doc_examples.py
+                   ${PROJECT_SOURCE_DIR}/docs/ARCHITECTURE.md ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/doc_examples ${CMAKE_CXX_COMPILER}
+                   "$<JOIN:${CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES},:>" ${OpenMP_CXX_FLAGS}
+                   "$<$<BOOL:${doc_inc}>:-I$<JOIN:${doc_inc},;-I>>"
+                   "$<$<BOOL:${doc_def}>:-D$<JOIN:${doc_def},;-D>>"
+                   "$<TARGET_PROPERTY:damsph_core,COMPILE_OPTIONS>" -Werror
+           COMMAND_EXPAND_LISTS)
+  set_tests_properties(doc_examples PROPERTIES LABELS unit)
+endif()
 # Each script gets the damsph executable and the source folder.
 function(damsph_python_test name script)
   add_test(NAME ${name} COMMAND ${DAMSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/${script}
