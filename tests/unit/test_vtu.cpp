@@ -41,7 +41,7 @@ std::vector<T> values(const std::string& file, const std::string& name) {
   std::uint64_t bytes = 0;
   std::memcpy(&bytes, file.data() + data, sizeof bytes);
   std::vector<T> out(bytes / sizeof(T));
-  std::memcpy(out.data(), file.data() + data + sizeof bytes, bytes);
+  if (bytes > 0) std::memcpy(out.data(), file.data() + data + sizeof bytes, bytes);  // no null memcpy target
   return out;
 }
 
