@@ -184,7 +184,8 @@ void remove_after_checkpoint(const fs::path& out, const RunState& st) {
   std::error_code ec;
   for (std::size_t k = st.frame_times.size();; ++k) {
     bool any = false;
-    for (const auto& part : frame_parts(k)) any = fs::remove(out / part.file, ec) || any;
+    for (const auto& part : frame_parts(k))  // and a part a kill left half-written
+      for (const auto& f : {out / part.file, out / (part.file + ".tmp")}) any = fs::remove(f, ec) || any;
     if (!any) break;
   }
   for (std::size_t k = st.schedule.next_profile;; ++k) {
