@@ -55,6 +55,11 @@ walls.Opacity = 0.25
 
 scene = GetAnimationScene()
 scene.UpdateAnimationUsingDataTimeSteps()
+# Seen across the flume (x to the right, z up: the x-z plane of a 2D run),
+# from a little above for a 3D one.
+view.ResetActiveCameraToPositiveY()
+if frames.GetDataInformation().GetBounds()[3] > frames.GetDataInformation().GetBounds()[2]:
+    view.GetActiveCamera().Elevation(25)
 view.ResetCamera()
 if png:
     scene.AnimationTime = frames.TimestepValues[-1] if frames.TimestepValues else 0
