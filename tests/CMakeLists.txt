@@ -21,7 +21,7 @@ damsph_test(unit_tests unit
   unit/test_integrators.cpp unit/test_density_filter.cpp unit/test_mdbc.cpp
   unit/test_kernel_correction.cpp unit/test_obstacles.cpp unit/test_stl.cpp
   unit/test_water_level.cpp unit/test_floating.cpp unit/test_repulsive.cpp unit/test_pair_terms.cpp
-  unit/test_memory.cpp unit/test_leaks.cpp)
+  unit/test_memory.cpp unit/test_leaks.cpp unit/test_vtu.cpp)
 damsph_test(regression_tests regression
   regression/test_still_water.cpp regression/test_determinism.cpp regression/test_cli.cpp
   regression/test_cases.cpp regression/test_numerics.cpp regression/test_moving_gate.cpp
@@ -40,6 +40,26 @@ target_compile_definitions(validation_full_tests PRIVATE DAMSPH_FULL_VALIDATION=
 
 # Reading frames back as ParaView would (VTK's own reader), in Debian's Python.
 find_program(DAMSPH_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+
+# The C++ examples of docs/ARCHITECTURE.md compile against the library's
+# headers, with the library's include paths, definitions and options (those
+# of its dependencies included; the compiler's own include folders are left
+# out, and OpenMP's flag, a per-language option, is given here); see
+# tests/doc_examples.py.
+if(DAMSPH_PYTHON)
+  set(doc_inc "$<TARGET_PROPERTY:damsph_core,INCLUDE_DIRECTORIES>")
+  set(doc_def "$<TARGET_PROPERTY:damsph_core,COMPILE_DEFINITIONS>")
+  add_test(NAME doc_examples
+           COMMAND ${DAMSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/doc_examples.py
+                   ${PROJECT_SOURCE_DIR}/docs/ARCHITECTURE.md ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/doc_examples ${CMAKE_CXX_COMPILER}
+                   "$<JOIN:${CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES},:>" ${OpenMP_CXX_FLAGS}
+                   "$<$<BOOL:${doc_inc}>:-I$<JOIN:${doc_inc},;-I>>"
+                   "$<$<BOOL:${doc_def}>:-D$<JOIN:${doc_def},;-D>>"
+                   "$<TARGET_PROPERTY:damsph_core,COMPILE_OPTIONS>" -Werror
+           COMMAND_EXPAND_LISTS)
+  set_tests_properties(doc_examples PROPERTIES LABELS unit)
+endif()
 # Each script gets the damsph executable and the source folder.
 function(damsph_python_test name script)
   add_test(NAME ${name} COMMAND ${DAMSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/${script}
@@ -52,6 +72,7 @@ if(DAMSPH_PYTHON)
   damsph_python_test(study_kernels test_study_kernels.py)
   damsph_python_test(geometry_command test_geometry_command.py)
   damsph_python_test(profile_errors test_profile_errors.py)
+  damsph_python_test(validate_3d_report test_validate_3d_report.py)
   damsph_python_test(validate_3d_quick test_validate_3d.py)
   set_tests_properties(validate_3d_quick PROPERTIES LABELS validation_quick)
   damsph_python_test(sweep_stats test_sweep_stats.py)
