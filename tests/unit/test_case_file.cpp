@@ -2,7 +2,14 @@
 // its file, line and key (docs/case-file.md, "Errors").
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+
 #include "damsph/case/case_config.hpp"
+#include "damsph/case/case_schema.hpp"
 #include "test_util.hpp"
 
 using namespace damsph;
@@ -226,4 +233,152 @@ TEST(CaseFile, OverrideErrorsSayTheyCameFromSet) {
   } catch (const CaseError& e) {
     EXPECT_EQ(std::string(e.what()).rfind("--set time.cfl=[1, ", 0), 0u) << e.what();
   }
+}
+
+// The documentation check: every key the reader accepts (case_schema(), which
+// the reader checks its own reads against) has a row in docs/case-file.md.
+namespace {
+
+// The words (letters, digits, '_') inside the `code spans` of TEXT.
+std::vector<std::string> code_words(const std::string& text) {
+  std::vector<std::string> words;
+  bool in_code = false;
+  std::string cur;
+  for (const char ch : text + " ") {
+    const bool word_char = std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
+    if (in_code && word_char) {
+      cur += ch;
+      continue;
+    }
+    if (!cur.empty()) words.push_back(cur), cur.clear();
+    if (ch == '`') in_code = !in_code;
+  }
+  return words;
+}
+
+bool contains(const std::vector<std::string>& v, const std::string& w) {
+  return std::find(v.begin(), v.end(), w) != v.end();
+}
+
+// Keys of SCHEMA that the Markdown DOC does not document, as "section.key".
+// A section is documented under a heading that names it (`[name]` or
+// `[[name]]`), up to the next heading; a key, by a table row there whose
+// first cell holds the key in code. A nested table without a heading of its
+// own may be documented in the nearest ancestor's rows whose first cell also
+// names its last part (`[sweep.report]` `rows`). A key that is a section of
+// its own is documented by that section's heading or rows.
+std::vector<std::string> undocumented_keys(const std::vector<SchemaSection>& schema, const std::string& doc) {
+  std::map<std::string, std::vector<std::vector<std::string>>> rows;  // section -> first-cell words of each row
+  std::vector<std::string> current;
+  std::istringstream in(doc);
+  bool fence = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("```", 0) == 0) fence = !fence;
+    if (fence) continue;
+    if (line.rfind("#", 0) == 0) {
+      current.clear();
+      bool in_code = false;
+      std::string span;
+      for (const char ch : line) {
+        if (ch == '`') {
+          if (in_code && span.size() > 2 && span.front() == '[' && span.back() == ']')
+            current.push_back(span.substr(span.find_first_not_of('['),
+                                          span.find_last_not_of(']') - span.find_first_not_of('[') + 1));
+          in_code = !in_code;
+          span.clear();
+        } else if (in_code) {
+          span += ch;
+        }
+      }
+      for (const auto& name : current) rows[name];  // the heading alone documents the section
+    } else if (line.rfind("|", 0) == 0 && line.find("---") == std::string::npos) {
+      const auto end = line.find('|', 1);
+      const auto words = code_words(line.substr(1, end == std::string::npos ? std::string::npos : end - 1));
+      for (const auto& name : current) rows[name].push_back(words);
+    }
+  }
+  auto rows_of = [&](const std::string& section) -> std::optional<std::vector<std::vector<std::string>>> {
+    if (auto it = rows.find(section); it != rows.end()) return it->second;
+    const std::string last = section.substr(section.rfind('.') + 1);
+    for (std::string p = section; p.find('.') != std::string::npos;) {
+      p = p.substr(0, p.rfind('.'));
+      if (auto it = rows.find(p); it != rows.end()) {
+        std::vector<std::vector<std::string>> mine;
+        for (const auto& r : it->second)
+          if (contains(r, last)) mine.push_back(r);
+        if (mine.empty()) return std::nullopt;
+        return mine;
+      }
+    }
+    return std::nullopt;
+  };
+  auto is_section = [&](const std::string& name) {
+    return std::any_of(schema.begin(), schema.end(), [&](const SchemaSection& s) { return s.name == name; });
+  };
+  std::vector<std::string> missing;
+  for (const auto& s : schema) {
+    const std::string section(s.name);
+    const auto mine = rows_of(section);
+    for (const auto k : s.keys) {
+      const std::string key(k), child = section.empty() ? key : section + "." + key;
+      bool ok = mine && std::any_of(mine->begin(), mine->end(), [&](const auto& r) { return contains(r, key); });
+      if (!ok && is_section(child)) ok = rows_of(child).has_value();
+      if (!ok) missing.push_back(section.empty() ? key : section + "." + key);
+    }
+  }
+  return missing;
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& e : v) s += (s.empty() ? "" : ", ") + e;
+  return s;
+}
+
+}  // namespace
+
+TEST(CaseFile, EveryAcceptedKeyIsDocumented) {
+  std::ifstream f(test::source_dir() / "docs" / "case-file.md");
+  ASSERT_TRUE(f) << "cannot read docs/case-file.md";
+  std::stringstream doc;
+  doc << f.rdbuf();
+  const auto missing = undocumented_keys(case_schema(), doc.str());
+  EXPECT_TRUE(missing.empty()) << "keys the case reader accepts but docs/case-file.md does not document in their "
+                                  "section: "
+                               << joined(missing);
+}
+
+// The check itself, on a small schema and page: what it counts as documented.
+TEST(CaseFile, DocumentationCheckFindsEachMissingKey) {
+  const std::vector<SchemaSection> schema = {
+      {"", {"alpha", "beta", "gamma"}},
+      {"alpha", {"one", "two", "three", "sub"}},
+      {"alpha.sub", {"x", "y"}},
+      {"beta", {"p"}},
+      {"beta.rep", {"r", "s"}},
+      {"gamma", {"q"}},
+  };
+  const std::string doc = R"(# Page
+### `[alpha]`
+| Key | Type |
+|---|---|
+| `one`, `two` | number |
+| `sub` | table `{ x, y }` |
+
+Text naming `three` outside a table does not count.
+
+#### `[alpha.sub]`
+| `x` | number |
+
+```toml
+[beta]
+| `p` | in a code block: not a row |
+```
+
+## `[[beta]]` blocks
+| `p` | number |
+| `[beta.rep]` `r` | number |
+| `s` | not in the rep row |
+)";
+  EXPECT_EQ(joined(undocumented_keys(schema, doc)), "gamma, alpha.three, alpha.sub.y, beta.rep.s, gamma.q");
 }

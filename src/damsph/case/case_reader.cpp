@@ -11,9 +11,12 @@
 #include <set>
 #include <type_traits>
 #include <sstream>
+#include <stdexcept>
+#include <string_view>
 #include <toml++/toml.h>
 
 #include "damsph/case/case_config.hpp"
+#include "damsph/case/case_schema.hpp"
 #include "damsph/geometry/stl.hpp"
 
 namespace damsph {
@@ -88,7 +91,7 @@ std::string source_file(const toml::node& n, const std::string& fallback) {
 int source_line(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
 
 // Levenshtein distance, for "did you mean" on a misspelt key.
-std::size_t edit_distance(const std::string& a, const std::string& b) {
+std::size_t edit_distance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> row(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
   for (std::size_t i = 1; i <= a.size(); ++i) {
@@ -104,14 +107,14 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 }
 
 // " (did you mean 'x'?)" for the closest name within 2 edits (a third of a
-// long word), else "".
+// long word), else ""; of names equally close, the first in alphabetical order.
 template <class Names>
 std::string did_you_mean(const std::string& key, const Names& names) {
   std::string best;
   std::size_t best_d = std::max<std::size_t>(2, key.size() / 3) + 1;
   for (const auto& n : names) {
     const std::size_t d = edit_distance(key, n);
-    if (d < best_d) best_d = d, best = n;
+    if (d < best_d || (d == best_d && !best.empty() && std::string_view(n) < best)) best_d = d, best = n;
   }
   return best.empty() ? "" : " (did you mean '" + best + "'?)";
 }
@@ -123,7 +126,10 @@ using OverrideMap = std::map<std::string, std::string>;  // key path -> "--set k
 class Section {
  public:
   Section(const toml::table& t, std::string prefix, std::string file, std::shared_ptr<const OverrideMap> overrides)
-      : t_(t), prefix_(std::move(prefix)), file_(std::move(file)), overrides_(std::move(overrides)) {}
+      : t_(t), prefix_(std::move(prefix)), file_(std::move(file)), overrides_(std::move(overrides)),
+        schema_(schema_section(schema_name(prefix_))) {
+    if (!schema_) throw std::logic_error("case_schema() has no section '" + schema_name(prefix_) + "'");
+  }
 
   std::string key_path(const std::string& k) const { return prefix_.empty() ? k : prefix_ + "." + k; }
 
@@ -144,10 +150,14 @@ class Section {
   }
 
   const toml::node* node(const std::string& k) {
+    declared(k);
     used_.insert(k);
     return t_.get(k);
   }
-  bool has(const std::string& k) const { return t_.contains(k); }
+  bool has(const std::string& k) const {
+    declared(k);
+    return t_.contains(k);
+  }
 
   Real real(const std::string& k, std::optional<Real> def, Real lo, Real hi, bool lo_open = false) {
     const toml::node* n = node(k);
@@ -232,11 +242,11 @@ class Section {
     return Section(*t, key_path(k), file_, overrides_);
   }
 
-  // Reports a key outside `allowed` before anything else is checked, so a
+  // Reports a key outside the schema before anything else is checked, so a
   // misspelt section is named as such rather than as a missing one.
-  void allow_only(const std::set<std::string>& allowed) const {
+  void allow_only() const {
     for (const auto& [k, n] : t_)
-      if (!allowed.count(std::string(k.str()))) unknown(std::string(k.str()), n, k.source().begin.line, allowed);
+      if (!schema_->allows(k.str())) unknown(std::string(k.str()), n, k.source().begin.line, schema_->keys);
   }
 
   // Every key not read is a mistake (usually a typo): report the first.
@@ -271,6 +281,13 @@ class Section {
       fail(k, fmt::format("value {} is out of range {}{}, {}]", v, lo_open ? "(" : "[", lo, hi));
   }
 
+  // Every key the reader asks for is in case_schema(), which the docs are checked against.
+  void declared(const std::string& k) const {
+    if (!schema_->allows(k))
+      throw std::logic_error(fmt::format("the case reader reads '{}', which case_schema() does not list for '{}'",
+                                         key_path(k), schema_->name));
+  }
+
   template <class Names>
   [[noreturn]] void unknown(const std::string& key, const toml::node& n, toml::source_index line,
                             const Names& allowed) const {
@@ -283,6 +300,7 @@ class Section {
   std::string prefix_;
   std::string file_;
   std::shared_ptr<const OverrideMap> overrides_;
+  const SchemaSection* schema_;
   std::set<std::string> used_;
 };
 
@@ -686,8 +704,7 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
   CaseConfig c;
   c.file = path;
   Section top(root, "", path, override_map);
-  top.allow_only({"case", "tank", "fluid", "obstacle", "wet_bed", "particles", "boundary", "physics", "time", "output",
-                  "gauge", "health", "probe", "sweep"});
+  top.allow_only();
   // A [sweep] table is read by read_sweep (solver/sweep.hpp); a single run ignores it.
   if (const toml::node* sw = top.node("sweep")) c.sweep_line = std::max(1, source_line(*sw));
 

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "damsph/case/case_schema.hpp"
 #include "damsph/io/files.hpp"
 #include "damsph/io/json.hpp"
 #include "damsph/solver/manifest.hpp"
@@ -133,13 +134,13 @@ std::optional<SweepSpec> read_sweep(const std::string& case_file) {
     const toml::node& n = *np;
     const int line = line_of(*kp);
     const std::string where = "sweep." + key;
-    if (key == "reference" || key == "quick" || key == "report") continue;
+    if (schema_section("sweep")->allows(key)) continue;  // reference, quick, report: read below
     SweepAxis a;
     a.key = key;
     a.line = line;
     a.label = last_component(key);
     if (auto t = n.as_table()) {
-      allow_only(F, *t, where, {"values", "label", "unit", "scale"});
+      allow_only(F, *t, where, schema_keys("sweep.KEY"));
       const toml::node* vn = t->get("values");
       if (!vn) throw CaseError(F, line, where + ".values", "required key is missing");
       a.values = value_list(F, line_of(*vn), where + ".values", *vn);
@@ -221,7 +222,7 @@ std::optional<SweepSpec> read_sweep(const std::string& case_file) {
   if (const toml::node* pn = st->get("report")) {
     auto t = pn->as_table();
     if (!t) throw CaseError(F, line_of(*pn), "sweep.report", "expected a table");
-    allow_only(F, *t, "sweep.report", {"rows", "columns", "force", "smooth", "study", "study_rows", "study_columns"});
+    allow_only(F, *t, "sweep.report", schema_keys("sweep.report"));
     rep.rows = read_string(F, *t, "sweep.report", "rows", rep.rows);
     rep.columns = read_string(F, *t, "sweep.report", "columns", rep.columns);
     for (const auto* k : {"rows", "columns"}) {
