@@ -3,12 +3,15 @@
 // and leave valid frames.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <sys/wait.h>
+#include <vector>
 
+#include "damsph/io/json.hpp"
 #include "test_util.hpp"
 
 namespace fs = std::filesystem;
@@ -101,6 +104,49 @@ TEST(Cli, ExistingOutputIsNotOverwrittenWithoutForce) {
   EXPECT_NE(r2.output.find(".damsph-run"), std::string::npos) << r2.output;
   EXPECT_EQ(read(out / "earlier.txt"), "earlier results");
   EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator{}), 1);
+}
+
+// summary.json: every figure under its key, in order, as a JSON number or
+// string, and doubles exact: the throughput recomputed from the written wall
+// time gives the written throughput bit for bit.
+TEST(Cli, SummaryHoldsEveryFigureAsJson) {
+  const auto dir = damsph::test::temp_dir("cli");
+  const auto out = dir / "out";
+  const auto r = run("run " + damsph::test::write_text(dir / "c.toml", kTiny).string() + " --out " + out.string() +
+                     " --quiet --threads 1");
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto j = damsph::read_json(out / "summary.json");
+  ASSERT_TRUE(j.is_object()) << read(out / "summary.json");
+  const std::vector<std::string> strings{"damsph_version", "case", "case_file", "checkpoint", "heartbeat", "status",
+                                         "reason"};
+  const std::vector<std::string> keys{"damsph_version", "case", "case_file", "dimension", "fluid_particles",
+                                      "boundary_particles", "steps", "force_evaluations", "simulated_time", "end_time",
+                                      "wall_seconds", "threads", "particle_steps_per_second",
+                                      "particle_force_evaluations_per_second", "bytes_per_particle",
+                                      "relative_mass_change", "outflow_particles", "leaked_particles", "checkpoint",
+                                      "heartbeat", "status", "reason"};
+  std::vector<std::string> written;
+  for (const auto& [k, v] : j.items()) {
+    written.push_back(k);
+    if (std::find(strings.begin(), strings.end(), k) != strings.end()) EXPECT_TRUE(v.is_string()) << k;
+    else EXPECT_TRUE(v.is_number()) << k << " = " << v.dump();
+  }
+  EXPECT_EQ(written, keys);
+  EXPECT_EQ(j["case"], "tiny");
+  EXPECT_EQ(j["status"], "completed");
+  EXPECT_EQ(j["reason"], "");
+  EXPECT_EQ(j["dimension"], 2);
+  EXPECT_EQ(j["fluid_particles"], 100);  // 0.1 m x 0.1 m at dx = 0.01 m
+  EXPECT_EQ(j["threads"], 1);
+  EXPECT_EQ(j["end_time"].get<double>(), 0.02);
+  const auto steps = j["steps"].get<long>();
+  EXPECT_GT(steps, 0);
+  EXPECT_EQ(j["force_evaluations"].get<long>(), 2 * steps);  // predictor-corrector
+  const double particles = j["fluid_particles"].get<double>() + j["boundary_particles"].get<double>();
+  const double wall = j["wall_seconds"].get<double>();
+  ASSERT_GT(wall, 0);
+  EXPECT_EQ(j["particle_steps_per_second"].get<double>(), static_cast<double>(steps) * particles / wall);
+  EXPECT_EQ(j["relative_mass_change"].get<double>(), 0.0);
 }
 
 TEST(Cli, ForceReplacesARunFolderOrAnEmptyOne) {

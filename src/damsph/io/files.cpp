@@ -26,10 +26,6 @@ std::string read_text(const std::filesystem::path& p) {
   return o.str();
 }
 
-std::string json_string(const std::string& s) {
-  return Json(s).dump(-1, ' ', false, Json::error_handler_t::replace);
-}
-
 std::string summary_field(const std::string& json, const std::string& key) {
   const Json j = Json::parse(json, nullptr, /*allow_exceptions=*/false);
   if (!j.is_object()) return {};

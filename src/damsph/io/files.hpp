@@ -12,10 +12,6 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& con
 // The whole file as text ("" if it cannot be read).
 std::string read_text(const std::filesystem::path& p);
 
-// A JSON string literal with quotes and escapes (for hand-assembled
-// documents; new writers build a Json, io/json.hpp).
-std::string json_string(const std::string& s);
-
 // A top-level scalar of a JSON document such as summary.json (the string's
 // text or the number's digits; "" when absent or the text is not JSON).
 std::string summary_field(const std::string& json, const std::string& key);

@@ -24,6 +24,7 @@
 
 #include "damsph/io/checkpoint_file.hpp"
 #include "damsph/io/files.hpp"
+#include "damsph/io/json.hpp"
 #include "damsph/io/vtu.hpp"
 #include "damsph/output/schedule.hpp"
 #include "damsph/output/writers.hpp"
@@ -37,9 +38,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Writes the JSON number for finite values, null otherwise.
-std::string json_number(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
-
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);
   std::tm tm{};
@@ -50,32 +48,32 @@ std::string utc_now() {
 }
 
 std::string summary_json(const CaseConfig& c, const RunSummary& s) {
-  const double ps = s.wall_seconds > 0 ? static_cast<double>(s.steps) * static_cast<double>(s.fluid_particles + s.boundary_particles) / s.wall_seconds : 0;
-  const double fe = s.wall_seconds > 0 ? static_cast<double>(s.force_evaluations) * static_cast<double>(s.fluid_particles + s.boundary_particles) / s.wall_seconds : 0;
-  std::string j = "{\n";
-  j += fmt::format("  \"damsph_version\": {},\n", json_string(damsph_version()));
-  j += fmt::format("  \"case\": {},\n", json_string(c.name));
-  j += fmt::format("  \"case_file\": {},\n", json_string(c.file));
-  j += fmt::format("  \"dimension\": {},\n", c.dimension);
-  j += fmt::format("  \"fluid_particles\": {},\n", s.fluid_particles);
-  j += fmt::format("  \"boundary_particles\": {},\n", s.boundary_particles);
-  j += fmt::format("  \"steps\": {},\n", s.steps);
-  j += fmt::format("  \"force_evaluations\": {},\n", s.force_evaluations);
-  j += fmt::format("  \"simulated_time\": {},\n", json_number(s.simulated_time));
-  j += fmt::format("  \"end_time\": {},\n", json_number(c.time.end));
-  j += fmt::format("  \"wall_seconds\": {},\n", json_number(s.wall_seconds));
-  j += fmt::format("  \"threads\": {},\n", s.threads);
-  j += fmt::format("  \"particle_steps_per_second\": {},\n", json_number(ps));
-  j += fmt::format("  \"particle_force_evaluations_per_second\": {},\n", json_number(fe));
-  j += fmt::format("  \"bytes_per_particle\": {},\n", json_number(s.bytes_per_particle));
-  j += fmt::format("  \"relative_mass_change\": {},\n", json_number(s.relative_mass_change));
-  j += fmt::format("  \"outflow_particles\": {},\n", s.outflow);
-  j += fmt::format("  \"leaked_particles\": {},\n", s.leaked);
-  j += fmt::format("  \"checkpoint\": {},\n", json_string(s.checkpoint));
-  j += fmt::format("  \"heartbeat\": {},\n", json_string(utc_now()));
-  j += fmt::format("  \"status\": {},\n", json_string(s.status));
-  j += fmt::format("  \"reason\": {}\n", json_string(s.reason));
-  return j + "}\n";
+  const double particles = static_cast<double>(s.fluid_particles + s.boundary_particles);
+  auto per_second = [&](long n) { return s.wall_seconds > 0 ? static_cast<double>(n) * particles / s.wall_seconds : 0.0; };
+  Json j;
+  j["damsph_version"] = damsph_version();
+  j["case"] = c.name;
+  j["case_file"] = c.file;
+  j["dimension"] = c.dimension;
+  j["fluid_particles"] = s.fluid_particles;
+  j["boundary_particles"] = s.boundary_particles;
+  j["steps"] = s.steps;
+  j["force_evaluations"] = s.force_evaluations;
+  j["simulated_time"] = json_number(s.simulated_time);
+  j["end_time"] = json_number(c.time.end);
+  j["wall_seconds"] = json_number(s.wall_seconds);
+  j["threads"] = s.threads;
+  j["particle_steps_per_second"] = json_number(per_second(s.steps));
+  j["particle_force_evaluations_per_second"] = json_number(per_second(s.force_evaluations));
+  j["bytes_per_particle"] = json_number(s.bytes_per_particle);
+  j["relative_mass_change"] = json_number(s.relative_mass_change);
+  j["outflow_particles"] = s.outflow;
+  j["leaked_particles"] = s.leaked;
+  j["checkpoint"] = s.checkpoint;
+  j["heartbeat"] = utc_now();
+  j["status"] = s.status;
+  j["reason"] = s.reason;
+  return json_text(j);
 }
 
 // SIGINT / SIGTERM: the handler only records the signal; the run loop
