@@ -50,4 +50,46 @@ end = 1.0
 )";
 }
 
+// A 2D flume 0.6 m x 0.3 m at dx = 0.01 m: a 0.15 m column held by a gate
+// that lifts at 2 m/s after 5 ms, 5 cm of still water downstream and, with
+// `floating_block`, a block of density 500 floating on it. `more` is appended
+// (probes, gauges, [output]).
+inline std::string gate_case(const std::string& name, const std::string& integrator, const std::string& walls,
+                             double end, bool floating_block, const std::string& more = "") {
+  const std::string block = !floating_block ? "" : R"([[obstacle]]
+name = "block"
+shape = "box"
+min = [0.35, 0.04]
+max = [0.41, 0.08]
+floating = true
+density = 500
+)";
+  return R"([case]
+name = ")" + name + R"("
+dimension = 2
+[tank]
+min = [0.0, 0.0]
+max = [0.6, 0.3]
+[[fluid]]
+min = [0.0, 0.0]
+max = [0.15, 0.15]
+[[fluid]]
+min = [0.17, 0.0]
+max = [0.6, 0.05]
+[[obstacle]]
+name = "gate"
+shape = "box"
+min = [0.15, 0.0]
+max = [0.17, 0.3]
+motion = [[0.0, 0.0, 0.0], [0.005, 0.0, 0.0], [0.105, 0.0, 0.2]]
+)" + block + R"([particles]
+dx = 0.01
+[boundary]
+model = ")" + walls + R"("
+[time]
+end = )" + std::to_string(end) + R"(
+integrator = ")" + integrator + R"("
+)" + more;
+}
+
 }  // namespace damsph::test

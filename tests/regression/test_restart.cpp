@@ -40,47 +40,15 @@ Result sh(const std::string& script) {
 }
 
 // A gate lifting and (with dynamic walls: the others do not carry floating
-// bodies yet) a block floating downstream.
+// bodies yet) a block floating downstream, with every output. [output] comes
+// last, so keys may be appended.
 std::string gate_and_float(const std::string& integrator, const std::string& walls, double end) {
-  const std::string block = walls != "dynamic" ? "" : R"([[obstacle]]
-name = "block"
-shape = "box"
-min = [0.35, 0.04]
-max = [0.41, 0.08]
-floating = true
-density = 500
-)";
-  return R"([case]
-name = "restart"
-dimension = 2
-[tank]
-min = [0.0, 0.0]
-max = [0.6, 0.3]
-[[fluid]]
-min = [0.0, 0.0]
-max = [0.15, 0.15]
-[[fluid]]
-min = [0.17, 0.0]
-max = [0.6, 0.05]
-[[obstacle]]
-name = "gate"
-shape = "box"
-min = [0.15, 0.0]
-max = [0.17, 0.3]
-motion = [[0.0, 0.0, 0.0], [0.005, 0.0, 0.0], [0.105, 0.0, 0.2]]
-)" + block + R"([[probe]]
+  return damsph::test::gate_case("restart", integrator, walls, end, walls == "dynamic", R"([[probe]]
 name = "p1"
 at = [0.1, 0.02]
 [[gauge]]
 name = "g1"
 x = 0.3
-[particles]
-dx = 0.01
-[boundary]
-model = ")" + walls + R"("
-[time]
-end = )" + std::to_string(end) + R"(
-integrator = ")" + integrator + R"("
 [output]
 frame_interval = 0.01
 series_interval = 0.002
@@ -88,7 +56,7 @@ force_interval = 0.001
 probe_interval = 0.001
 gauge_interval = 0.003
 profile_times = [0.01, 0.03, 0.05]
-)";
+)");
 }
 
 // Summary figures but those of the wall clock, the thread count and the checkpoint.

@@ -12,42 +12,6 @@
 using namespace damsph;
 
 namespace {
-std::string gate_and_float(const std::string& integrator, const std::string& walls) {
-  return R"([case]
-name = "sampling"
-dimension = 2
-[tank]
-min = [0.0, 0.0]
-max = [0.6, 0.3]
-[[fluid]]
-min = [0.0, 0.0]
-max = [0.15, 0.15]
-[[fluid]]
-min = [0.17, 0.0]
-max = [0.6, 0.05]
-[[obstacle]]
-name = "gate"
-shape = "box"
-min = [0.15, 0.0]
-max = [0.17, 0.3]
-motion = [[0.0, 0.0, 0.0], [0.005, 0.0, 0.0], [0.105, 0.0, 0.2]]
-[[obstacle]]
-name = "block"
-shape = "box"
-min = [0.35, 0.04]
-max = [0.41, 0.08]
-floating = true
-density = 500
-[particles]
-dx = 0.01
-[boundary]
-model = ")" + walls + R"("
-[time]
-end = 1.0
-integrator = ")" + integrator + R"("
-)";
-}
-
 // Every registered field, bit for bit.
 template <int Dim>
 void expect_same_fields(const Particles<Dim>& a, const Particles<Dim>& b, const std::string& what) {
@@ -73,7 +37,7 @@ void expect_same_fields(const Particles<Dim>& a, const Particles<Dim>& b, const 
 class SamplingReadsOnly : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SamplingReadsOnly, AnyCadenceGivesTheSameBits) {
-  const auto c = test::case_from_text(gate_and_float(GetParam(), "dynamic"));
+  const auto c = test::case_from_text(test::gate_case("sampling", GetParam(), "dynamic", 1.0, true));
   const std::vector<Vec<2>> probes{Vec<2>{0.1, 0.02}, Vec<2>{0.3, 0.03}};
   Simulation<2> quiet(c), busy(c), sparse(c);
   ASSERT_EQ(busy.floating_bodies().size(), 1u);
