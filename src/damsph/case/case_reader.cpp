@@ -225,14 +225,28 @@ class Section {
       fail(k, fmt::format("expected {} numbers (the case is {}D), got {}", dim, dim, a->size()));
     std::array<Real, 3> v{};
     for (int d = 0; d < dim; ++d) {
-      const toml::node& e = *a->get(static_cast<std::size_t>(d));
-      if (auto f = e.as_floating_point()) v[static_cast<std::size_t>(d)] = f->get();
-      else if (auto i = e.as_integer()) v[static_cast<std::size_t>(d)] = static_cast<Real>(i->get());
+      const toml::node& e = component(*a, d);
+      if (auto f = e.as_floating_point()) component(v, d) = f->get();
+      else if (auto i = e.as_integer()) component(v, d) = static_cast<Real>(i->get());
       else fail(k, fmt::format("entry {} is {}, expected a number", d, type_name(e)));
-      if (!std::isfinite(v[static_cast<std::size_t>(d)])) fail(k, "entries must be finite");
+      if (!std::isfinite(component(v, d))) fail(k, "entries must be finite");
     }
     return v;
   }
+
+  // The [[k]] blocks (none when absent), each a section named k[i].
+  std::vector<Section> blocks(const std::string& k) {
+    const toml::node* n = node(k);
+    if (!n) return {};
+    auto arr = n->as_array();
+    if (!arr || !arr->is_array_of_tables()) fail(k, fmt::format("expected one or more [[{}]] blocks", k));
+    std::vector<Section> out;
+    for (std::size_t i = 0; i < arr->size(); ++i)
+      out.emplace_back(*arr->get(i)->as_table(), fmt::format("{}[{}]", key_path(k), i), file_, overrides_);
+    return out;
+  }
+  // The same table with no key read yet (an array copy reads its block again).
+  Section again() const { return Section(t_, prefix_, file_, overrides_); }
 
   std::optional<Section> sub(const std::string& k) {
     const toml::node* n = node(k);
@@ -374,8 +388,6 @@ void apply_override(toml::table& root, const std::string& spec) {
   tbl->insert_or_assign(last, *parsed.get("v"));
 }
 
-// One [[obstacle]] block: shape parameters, placement, and the checks that
-// need only the obstacle itself and the tank.
 // The copies of an [[obstacle]] block: `array = { count, spacing, angle }`
 // (a line through the base placement, `angle` degrees clockwise from +x in
 // the horizontal plane, as the study's arrangement angle) or `offsets`, a
@@ -405,9 +417,9 @@ std::vector<std::array<Real, 3>> read_copies(Section& os, int dim) {
       if (!p || static_cast<int>(p->size()) != dim) os.fail("offsets", fmt::format("every offset has {} numbers", dim));
       std::array<Real, 3> s{};
       for (int d = 0; d < dim; ++d) {
-        const toml::node& x = *p->get(static_cast<std::size_t>(d));
-        if (auto f = x.as_floating_point()) s[static_cast<std::size_t>(d)] = f->get();
-        else if (auto iv = x.as_integer()) s[static_cast<std::size_t>(d)] = static_cast<Real>(iv->get());
+        const toml::node& x = component(*p, d);
+        if (auto f = x.as_floating_point()) component(s, d) = f->get();
+        else if (auto iv = x.as_integer()) component(s, d) = static_cast<Real>(iv->get());
         else os.fail("offsets", "every offset is an array of numbers");
       }
       shifts.push_back(s);
@@ -419,142 +431,147 @@ std::vector<std::array<Real, 3>> read_copies(Section& os, int dim) {
 // Meshes already read, by file and placement: array copies share one.
 using MeshCache = std::map<std::string, std::shared_ptr<const TriangleMesh>>;
 
-ObstacleConfig read_obstacle(Section& os, int dim, const Box& tank, const std::array<Real, 3>& shift,
-                             MeshCache& meshes) {
-  ObstacleConfig o;
-  o.shift = shift;
-  o.name = os.string("name", std::nullopt);
-  o.line = source_line(os.table());
-  if (o.name == "tank")
-    os.fail("name", "\"tank\" names the tank's walls in forces.csv; choose another obstacle name");
-  const std::string shape = os.string("shape", std::nullopt);
-  const std::vector<std::string> allowed =
-      dim == 2 ? std::vector<std::string>{"box", "polygon"}
-               : std::vector<std::string>{"box", "cylinder", "prism", "sphere", "stl"};
-  if (std::find(allowed.begin(), allowed.end(), shape) == allowed.end())
-    os.fail("shape", fmt::format("unknown shape \"{}\" for a {}D case; expected one of {}", shape, dim,
-                                 dim == 2 ? "\"box\", \"polygon\""
-                                          : "\"box\", \"cylinder\", \"prism\", \"sphere\", \"stl\""));
-  auto unit_vector = [&](const std::string& key) {
-    auto a = os.vec(key, 3);
-    const Real n = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-    if (!(n > 0)) os.fail(key, "the axis must not be the zero vector");
-    for (auto& e : a) e /= n;
-    return a;
-  };
-  auto read_vertices = [&](const std::string& key) {
-    const toml::node* n = os.node(key);
-    auto a = n ? n->as_array() : nullptr;
-    if (!a) os.fail(key, "expected an array of [x, z] pairs (2D) or [x, y] pairs (prism)");
-    for (const auto& e : *a) {
-      auto p = e.as_array();
-      if (!p || p->size() != 2) os.fail(key, "every vertex is a pair of numbers");
-      std::array<Real, 2> v{};
-      for (std::size_t k = 0; k < 2; ++k) {
-        const toml::node& x = *p->get(k);
-        if (auto f = x.as_floating_point()) v[k] = f->get();
-        else if (auto iv = x.as_integer()) v[k] = static_cast<Real>(iv->get());
-        else os.fail(key, "every vertex is a pair of numbers");
-      }
-      o.vertices.push_back(v);
+// KEY as a unit vector (3 numbers, not all zero).
+std::array<Real, 3> unit_vector(Section& os, const std::string& key) {
+  auto a = os.vec(key, 3);
+  const Real n = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+  if (!(n > 0)) os.fail(key, "the axis must not be the zero vector");
+  for (auto& e : a) e /= n;
+  return a;
+}
+
+// A simple polygon of at least 3 [a, b] vertices: a 2D polygon's [x, z], a prism's [x, y].
+void read_vertices(Section& os, const std::string& key, ObstacleConfig& o) {
+  const toml::node* n = os.node(key);
+  auto a = n ? n->as_array() : nullptr;
+  if (!a) os.fail(key, "expected an array of [x, z] pairs (2D) or [x, y] pairs (prism)");
+  for (const auto& e : *a) {
+    auto p = e.as_array();
+    if (!p || p->size() != 2) os.fail(key, "every vertex is a pair of numbers");
+    std::array<Real, 2> v{};
+    for (std::size_t k = 0; k < 2; ++k) {
+      const toml::node& x = *p->get(k);
+      if (auto f = x.as_floating_point()) v[k] = f->get();
+      else if (auto iv = x.as_integer()) v[k] = static_cast<Real>(iv->get());
+      else os.fail(key, "every vertex is a pair of numbers");
     }
-    if (o.vertices.size() < 3) os.fail(key, "a polygon needs at least 3 vertices");
-    if (polygon_self_intersects(o.vertices)) os.fail(key, "the polygon intersects itself");
-    if (std::abs(polygon_area2(o.vertices)) < 1e-14) os.fail(key, "the polygon has no area");
-  };
-  if (shape == "box") {
-    o.shape = ShapeKind::Box;
-    o.lo = os.vec("min", dim);
-    o.hi = os.vec("max", dim);
-    for (int d = 0; d < dim; ++d)
-      if (o.hi[d] <= o.lo[d]) os.fail("max", "every entry must exceed min");
-  } else if (shape == "polygon") {
-    o.shape = ShapeKind::Polygon;
-    read_vertices("vertices");
-  } else if (shape == "sphere") {
-    o.shape = ShapeKind::Sphere;
-    o.center = os.vec("center", 3);
-    o.radius = os.real("radius", std::nullopt, 0, 1e6, true);
-  } else if (shape == "cylinder") {
-    o.shape = ShapeKind::Cylinder;
-    o.radius = os.real("radius", std::nullopt, 0, 1e6, true);
-    const toml::node* cn = os.node("center");
-    const bool vertical_full = cn && cn->as_array() && cn->as_array()->size() == 2 && !os.has("base");
-    if (vertical_full) {
-      // The study's columns: vertical, over the tank's whole height.
-      if (os.has("axis"))
-        os.fail("axis", "a cylinder with a 2-number center is vertical; give a 3-number center (or base) and a "
-                        "length to set its axis");
-      if (os.has("length"))
-        os.fail("length", "a cylinder with a 2-number center spans the tank's height; give a 3-number center (or "
-                          "base) for a length");
-      const auto cxy = os.vec("center", 2);
-      o.center = {cxy[0], cxy[1], 0};
-      o.lo[2] = tank.lo[2];
-      o.hi[2] = tank.hi[2];
-    } else {
-      if (os.has("center") == os.has("base"))
-        os.fail("center", "give the cylinder's center ([x, y] for a vertical one over the tank's height, [x, y, z] "
-                          "for its middle) or its base, not both");
-      o.axis = os.has("axis") ? unit_vector("axis") : std::array<Real, 3>{0, 0, 1};
-      o.length = os.real("length", std::nullopt, 0, 1e6, true);
-      if (os.has("base")) {
-        const auto b = os.vec("base", 3);
-        for (std::size_t d = 0; d < 3; ++d) o.center[d] = b[d] + 0.5 * o.length * o.axis[d];
-      } else {
-        o.center = os.vec("center", 3);
-      }
-    }
-  } else if (shape == "stl") {
-    o.shape = ShapeKind::Mesh;
-    const std::string rel = os.string("file", std::nullopt);
-    namespace fs = std::filesystem;
-    fs::path fp(rel);
-    if (fp.is_relative()) fp = fs::path(os.file()).parent_path() / fp;
-    o.file = fs::absolute(fp).lexically_normal().string();
-    if (const toml::node* n = os.node("scale")) {
-      if (n->is_number()) {
-        const Real k = os.real("scale", 1.0, 0, 1e6, true);
-        o.scale = {k, k, k};
-      } else {
-        o.scale = os.vec("scale", 3);
-        for (Real k : o.scale)
-          if (!(k > 0)) os.fail("scale", "every factor must be positive");
-      }
-    }
-    if (os.has("translate")) o.translate = os.vec("translate", 3);
-    const std::string key = fmt::format("{}|{}|{}|{}|{}|{}|{}", o.file, o.scale[0], o.scale[1], o.scale[2],
-                                        o.translate[0], o.translate[1], o.translate[2]);
-    if (auto it = meshes.find(key); it != meshes.end()) {
-      o.mesh = it->second;
-    } else {
-      try {
-        auto stl = read_stl(o.file);
-        for (auto& t : stl.triangles)
-          for (auto& v : t)
-            for (int d = 0; d < 3; ++d)
-              v[d] = o.scale[static_cast<std::size_t>(d)] * v[d] + o.translate[static_cast<std::size_t>(d)];
-        try {
-          o.mesh = std::make_shared<const TriangleMesh>(stl.triangles);
-        } catch (const MeshError& e) {
-          throw MeshError(fmt::format("'{}': {}", o.file, e.what()));
-        }
-        meshes[key] = o.mesh;
-      } catch (const MeshError& e) {
-        os.fail("file", fmt::format("obstacle '{}': {}", o.name, e.what()));
-      }
-    }
-  } else {
-    o.shape = ShapeKind::Prism;
-    read_vertices("vertices");
-    const auto zr = os.vec("z_range", 2);
-    if (zr[1] <= zr[0]) os.fail("z_range", "the second entry must exceed the first");
-    o.lo[2] = zr[0];
-    o.hi[2] = zr[1];
+    o.vertices.push_back(v);
   }
+  if (o.vertices.size() < 3) os.fail(key, "a polygon needs at least 3 vertices");
+  if (polygon_self_intersects(o.vertices)) os.fail(key, "the polygon intersects itself");
+  if (std::abs(polygon_area2(o.vertices)) < 1e-14) os.fail(key, "the polygon has no area");
+}
+
+// One reader per shape: the shape's own keys into `o`.
+void read_box(Section& os, int dim, ObstacleConfig& o) {
+  o.shape = ShapeKind::Box;
+  o.lo = os.vec("min", dim);
+  o.hi = os.vec("max", dim);
+  for (int d = 0; d < dim; ++d)
+    if (component(o.hi, d) <= component(o.lo, d)) os.fail("max", "every entry must exceed min");
+}
+
+void read_polygon(Section& os, ObstacleConfig& o) {
+  o.shape = ShapeKind::Polygon;
+  read_vertices(os, "vertices", o);
+}
+
+void read_sphere(Section& os, ObstacleConfig& o) {
+  o.shape = ShapeKind::Sphere;
+  o.center = os.vec("center", 3);
+  o.radius = os.real("radius", std::nullopt, 0, 1e6, true);
+}
+
+// A vertical column over the tank's height (a 2-number center), or a
+// cylinder of a given length along any axis (a 3-number center, or a base).
+void read_cylinder(Section& os, const Box& tank, ObstacleConfig& o) {
+  o.shape = ShapeKind::Cylinder;
+  o.radius = os.real("radius", std::nullopt, 0, 1e6, true);
+  const toml::node* cn = os.node("center");
+  const bool vertical_full = cn && cn->as_array() && cn->as_array()->size() == 2 && !os.has("base");
+  if (vertical_full) {
+    // The study's columns: vertical, over the tank's whole height.
+    if (os.has("axis"))
+      os.fail("axis", "a cylinder with a 2-number center is vertical; give a 3-number center (or base) and a "
+                      "length to set its axis");
+    if (os.has("length"))
+      os.fail("length", "a cylinder with a 2-number center spans the tank's height; give a 3-number center (or "
+                        "base) for a length");
+    const auto cxy = os.vec("center", 2);
+    o.center = {cxy[0], cxy[1], 0};
+    o.lo[2] = tank.lo[2];
+    o.hi[2] = tank.hi[2];
+    return;
+  }
+  if (os.has("center") == os.has("base"))
+    os.fail("center", "give the cylinder's center ([x, y] for a vertical one over the tank's height, [x, y, z] "
+                      "for its middle) or its base, not both");
+  o.axis = os.has("axis") ? unit_vector(os, "axis") : std::array<Real, 3>{0, 0, 1};
+  o.length = os.real("length", std::nullopt, 0, 1e6, true);
+  if (os.has("base")) {
+    const auto b = os.vec("base", 3);
+    for (std::size_t d = 0; d < 3; ++d) o.center[d] = b[d] + 0.5 * o.length * o.axis[d];
+  } else {
+    o.center = os.vec("center", 3);
+  }
+}
+
+// A triangle mesh from an STL file (relative to the case file), scaled and
+// translated; read once per file and placement.
+void read_stl_shape(Section& os, ObstacleConfig& o, MeshCache& meshes) {
+  o.shape = ShapeKind::Mesh;
+  const std::string rel = os.string("file", std::nullopt);
+  namespace fs = std::filesystem;
+  fs::path fp(rel);
+  if (fp.is_relative()) fp = fs::path(os.file()).parent_path() / fp;
+  o.file = fs::absolute(fp).lexically_normal().string();
+  if (const toml::node* n = os.node("scale")) {
+    if (n->is_number()) {
+      const Real k = os.real("scale", 1.0, 0, 1e6, true);
+      o.scale = {k, k, k};
+    } else {
+      o.scale = os.vec("scale", 3);
+      for (Real k : o.scale)
+        if (!(k > 0)) os.fail("scale", "every factor must be positive");
+    }
+  }
+  if (os.has("translate")) o.translate = os.vec("translate", 3);
+  const std::string key = fmt::format("{}|{}|{}|{}|{}|{}|{}", o.file, o.scale[0], o.scale[1], o.scale[2],
+                                      o.translate[0], o.translate[1], o.translate[2]);
+  if (auto it = meshes.find(key); it != meshes.end()) {
+    o.mesh = it->second;
+    return;
+  }
+  try {
+    auto stl = read_stl(o.file);
+    for (auto& t : stl.triangles)
+      for (auto& v : t)
+        for (int d = 0; d < 3; ++d) v[d] = component(o.scale, d) * v[d] + component(o.translate, d);
+    try {
+      o.mesh = std::make_shared<const TriangleMesh>(stl.triangles);
+    } catch (const MeshError& e) {
+      throw MeshError(fmt::format("'{}': {}", o.file, e.what()));
+    }
+    meshes[key] = o.mesh;
+  } catch (const MeshError& e) {
+    os.fail("file", fmt::format("obstacle '{}': {}", o.name, e.what()));
+  }
+}
+
+void read_prism(Section& os, ObstacleConfig& o) {
+  o.shape = ShapeKind::Prism;
+  read_vertices(os, "vertices", o);
+  const auto zr = os.vec("z_range", 2);
+  if (zr[1] <= zr[0]) os.fail("z_range", "the second entry must exceed the first");
+  o.lo[2] = zr[0];
+  o.hi[2] = zr[1];
+}
+
+// A prescribed motion: [[t, dx, dz], ...] (2D) or [[t, dx, dy, dz], ...]
+// (3D), times increasing, each row optionally ending in an angle (degrees)
+// about motion_axis (3D).
+void read_motion(Section& os, int dim, ObstacleConfig& o) {
   if (const toml::node* n = os.node("motion")) {
-    // [[t, dx, dz], ...] (2D) or [[t, dx, dy, dz], ...] (3D), times
-    // increasing, each row optionally ending in an angle (degrees).
     auto arr = n->as_array();
     if (!arr || arr->size() < 2) os.fail("motion", "expected at least two rows [t, displacement...]");
     const auto* first = arr->get(0)->as_array();
@@ -580,8 +597,12 @@ ObstacleConfig read_obstacle(Section& os, int dim, const Box& tank, const std::a
   if (os.has("motion_axis")) {
     if (dim == 2) os.fail("motion_axis", "a 2D obstacle turns in the x-z plane: motion_axis is for 3D cases");
     if (!o.motion_rotates) os.fail("motion_axis", "needs an angle column in every motion row");
-    o.motion_axis = unit_vector("motion_axis");
+    o.motion_axis = unit_vector(os, "motion_axis");
   }
+}
+
+// A floating body: exactly one of density and mass, and no motion table.
+void read_floating(Section& os, ObstacleConfig& o) {
   o.floating = os.boolean("floating", false);
   if (o.floating) {
     if (!o.motion.empty()) os.fail("floating", "a floating obstacle moves with the flow: remove its motion table");
@@ -592,25 +613,82 @@ ObstacleConfig read_obstacle(Section& os, int dim, const Box& tank, const std::a
   } else if (os.has("density") || os.has("mass")) {
     os.fail(os.has("density") ? "density" : "mass", "only a floating obstacle (floating = true) has a mass");
   }
+}
+
+// Inside the tank: a bounding box of the placed shape, with a tolerance of
+// 1e-9 of the tank.
+template <int D>
+void check_inside_tank(const Section& os, const Box& tank, const ObstacleConfig& o) {
+  Vec<D> lo, hi;
+  obstacle_bounds<D>(o, lo, hi);
+  for (int d = 0; d < D; ++d) {
+    const Real tol = 1e-9 * (component(tank.hi, d) - component(tank.lo, d)) + 1e-12;
+    if (lo[d] < component(tank.lo, d) - tol || hi[d] > component(tank.hi, d) + tol)
+      os.fail_section(fmt::format("obstacle '{}' reaches outside the tank", o.name));
+  }
+}
+
+// One [[obstacle]] block (or one copy of it, shifted by `shift`): shape
+// parameters, placement, motion, and the checks that need only the obstacle
+// itself and the tank.
+ObstacleConfig read_obstacle(Section& os, int dim, const Box& tank, const std::array<Real, 3>& shift,
+                             MeshCache& meshes) {
+  ObstacleConfig o;
+  o.shift = shift;
+  o.name = os.string("name", std::nullopt);
+  o.line = source_line(os.table());
+  if (o.name == "tank")
+    os.fail("name", "\"tank\" names the tank's walls in forces.csv; choose another obstacle name");
+  const std::string shape = os.string("shape", std::nullopt);
+  const std::vector<std::string> allowed =
+      dim == 2 ? std::vector<std::string>{"box", "polygon"}
+               : std::vector<std::string>{"box", "cylinder", "prism", "sphere", "stl"};
+  if (std::find(allowed.begin(), allowed.end(), shape) == allowed.end())
+    os.fail("shape", fmt::format("unknown shape \"{}\" for a {}D case; expected one of {}", shape, dim,
+                                 dim == 2 ? "\"box\", \"polygon\""
+                                          : "\"box\", \"cylinder\", \"prism\", \"sphere\", \"stl\""));
+  if (shape == "box") read_box(os, dim, o);
+  else if (shape == "polygon") read_polygon(os, o);
+  else if (shape == "sphere") read_sphere(os, o);
+  else if (shape == "cylinder") read_cylinder(os, tank, o);
+  else if (shape == "stl") read_stl_shape(os, o, meshes);
+  else read_prism(os, o);
+  read_motion(os, dim, o);
+  read_floating(os, o);
   o.rotation_deg = os.real("rotation", 0.0, -360, 360);
   if (os.has("pivot")) {
     o.pivot = os.vec("pivot", dim);
     o.pivot_given = true;
   }
-  // Inside the tank (a bounding box of the placed shape; tolerance 1e-9 of the tank).
-  auto check_bounds = [&](auto dim_tag) {
-    constexpr int D = decltype(dim_tag)::value;
-    Vec<D> lo, hi;
-    obstacle_bounds<D>(o, lo, hi);
-    for (int d = 0; d < D; ++d) {
-      const Real tol = 1e-9 * (tank.hi[d] - tank.lo[d]) + 1e-12;
-      if (lo[d] < tank.lo[d] - tol || hi[d] > tank.hi[d] + tol)
-        os.fail_section(fmt::format("obstacle '{}' reaches outside the tank", o.name));
-    }
-  };
-  if (dim == 2) check_bounds(std::integral_constant<int, 2>{});
-  else check_bounds(std::integral_constant<int, 3>{});
+  if (dim == 2) check_inside_tank<2>(os, tank, o);
+  else check_inside_tank<3>(os, tank, o);
   return o;
+}
+
+// Every [[obstacle]] block, array copies expanded; names unique.
+void read_obstacles(Section& top, CaseConfig& c) {
+  MeshCache meshes;
+  for (auto& os : top.blocks("obstacle")) {
+    const auto shifts = read_copies(os, c.dimension);
+    if (shifts.empty()) {
+      c.obstacles.push_back(read_obstacle(os, c.dimension, c.tank.interior, {}, meshes));
+    } else {
+      for (std::size_t k = 0; k < shifts.size(); ++k) {
+        Section copy = os.again();
+        copy.node("array");
+        copy.node("offsets");
+        auto o = read_obstacle(copy, c.dimension, c.tank.interior, shifts[k], meshes);
+        o.name += fmt::format("_{}", k + 1);
+        c.obstacles.push_back(o);
+        if (k + 1 == shifts.size()) copy.finish();
+      }
+      os.node("name"), os.node("shape");  // read through the copies
+    }
+    for (std::size_t j = 0; j + 1 < c.obstacles.size(); ++j)
+      if (c.obstacles[j].name == c.obstacles.back().name)
+        os.fail("name", fmt::format("obstacle name '{}' is used twice", c.obstacles.back().name));
+    if (shifts.empty()) os.finish();
+  }
 }
 
 // Water-level outputs of [output]: gauge_interval, profile_times,
@@ -638,28 +716,6 @@ void read_water_level_output(Section& os, CaseConfig& c) {
   }
 }
 
-// [[gauge]] blocks: a name and the horizontal position, inside the tank.
-void read_gauges(Section& top, const toml::node& n, const std::string& path,
-                 const std::shared_ptr<const OverrideMap>& overrides, CaseConfig& c) {
-  auto arr = n.as_array();
-  if (!arr || !arr->is_array_of_tables()) top.fail("gauge", "expected one or more [[gauge]] blocks");
-  const Box& tank = c.tank.interior;
-  for (std::size_t i = 0; i < arr->size(); ++i) {
-    Section gs(*arr->get(i)->as_table(), fmt::format("gauge[{}]", i), path, overrides);
-    GaugeConfig g;
-    g.name = gs.string("name", std::nullopt);
-    // The name is a CSV column header.
-    if (g.name.empty() || g.name.find_first_of(",\"\n\r") != std::string::npos)
-      gs.fail("name", "must be non-empty, without commas, quotes or line breaks");
-    for (const auto& other : c.gauges)
-      if (other.name == g.name) gs.fail("name", fmt::format("gauge name '{}' is used twice", g.name));
-    g.at[0] = gs.real("x", std::nullopt, tank.lo[0], tank.hi[0]);
-    if (c.dimension == 3) g.at[1] = gs.real("y", std::nullopt, tank.lo[1], tank.hi[1]);
-    gs.finish();
-    c.gauges.push_back(g);
-  }
-}
-
 // Every number of the case must be finite: TOML allows nan and inf, and no
 // key of a case means anything with them. Checked once over the whole tree
 // (overrides applied), so no key can forget it.
@@ -677,37 +733,8 @@ void require_finite(const toml::node& n, const std::string& key, const std::stri
   }
 }
 
-}  // namespace
-
-CaseConfig read_case(const std::string& path, const std::vector<std::string>& overrides) {
-  {
-    std::ifstream probe(path);
-    if (!probe) throw CaseError(path, 0, "", "cannot open the case file");
-  }
-  toml::table root;
-  try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw CaseError(path, static_cast<int>(e.source().begin.line), "",
-                    fmt::format("TOML syntax error at column {}: {}", e.source().begin.column, e.description()));
-  }
-  auto override_map = std::make_shared<OverrideMap>();
-  for (const auto& o : overrides) {
-    apply_override(root, o);
-    std::string key = o.substr(0, o.find('='));
-    key.erase(key.find_last_not_of(" \t") + 1);
-    (*override_map)[key] = "--set " + o;
-  }
-
-  require_finite(root, "", path, *override_map);
-
-  CaseConfig c;
-  c.file = path;
-  Section top(root, "", path, override_map);
-  top.allow_only();
-  // A [sweep] table is read by read_sweep (solver/sweep.hpp); a single run ignores it.
-  if (const toml::node* sw = top.node("sweep")) c.sweep_line = std::max(1, source_line(*sw));
-
+// [case]: name, description, dimension.
+void read_case_table(Section& top, CaseConfig& c) {
   auto cs = top.sub("case");
   if (!cs) top.fail("case", "required section [case] is missing");
   c.name = cs->string("name", std::nullopt);
@@ -717,133 +744,141 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
   c.dimension = static_cast<int>(cs->integer("dimension", 0, 2, 3));
   if (c.dimension == 0) cs->fail("dimension", "required key is missing (2 or 3)");
   cs->finish();
-  const int dim = c.dimension;
-  const int vz = dim - 1;
+}
 
+// [tank]: the interior box and its open sides (default: the top).
+void read_tank(Section& top, CaseConfig& c) {
+  const int dim = c.dimension;
   auto ts = top.sub("tank");
   if (!ts) top.fail("tank", "required section [tank] is missing");
   c.tank.interior.lo = ts->vec("min", dim);
   c.tank.interior.hi = ts->vec("max", dim);
   for (int d = 0; d < dim; ++d)
-    if (c.tank.interior.hi[d] <= c.tank.interior.lo[d]) ts->fail("max", "every entry must exceed tank.min");
-  {
-    const std::vector<std::string> axes = dim == 2 ? std::vector<std::string>{"x", "z"}
-                                                   : std::vector<std::string>{"x", "y", "z"};
-    c.tank.open[static_cast<std::size_t>(vz)][1] = true;  // default: open top
-    if (const toml::node* n = ts->node("open")) {
-      c.tank.open = {};
-      auto a = n->as_array();
-      if (!a) ts->fail("open", "expected an array of sides such as [\"z+\", \"x+\"]");
-      for (const auto& e : *a) {
-        auto s = e.as_string();
-        bool ok = false;
-        if (s && s->get().size() == 2) {
-          for (int d = 0; d < dim; ++d)
-            if (s->get()[0] == axes[static_cast<std::size_t>(d)][0] && (s->get()[1] == '-' || s->get()[1] == '+')) {
-              c.tank.open[static_cast<std::size_t>(d)][s->get()[1] == '+' ? 1 : 0] = true;
-              ok = true;
-            }
-        }
-        if (!ok)
-          ts->fail("open", fmt::format("unknown side {}; sides are {}- and {}+ for each axis ({})",
-                                       e.is_string() ? "\"" + std::string(e.as_string()->get()) + "\"" : "entry",
-                                       "axis", "axis", dim == 2 ? "x, z" : "x, y, z"));
+    if (component(c.tank.interior.hi, d) <= component(c.tank.interior.lo, d))
+      ts->fail("max", "every entry must exceed tank.min");
+  const std::string axes = dim == 2 ? "xz" : "xyz";
+  component(c.tank.open, dim - 1)[1] = true;  // default: open top
+  if (const toml::node* n = ts->node("open")) {
+    c.tank.open = {};
+    auto a = n->as_array();
+    if (!a) ts->fail("open", "expected an array of sides such as [\"z+\", \"x+\"]");
+    for (const auto& e : *a) {
+      auto s = e.as_string();
+      bool ok = false;
+      if (s && s->get().size() == 2) {
+        for (int d = 0; d < dim; ++d)
+          if (s->get()[0] == component(axes, d) && (s->get()[1] == '-' || s->get()[1] == '+')) {
+            component(c.tank.open, d)[s->get()[1] == '+' ? 1 : 0] = true;
+            ok = true;
+          }
       }
+      if (!ok)
+        ts->fail("open", fmt::format("unknown side {}; sides are {}- and {}+ for each axis ({})",
+                                     e.is_string() ? "\"" + std::string(e.as_string()->get()) + "\"" : "entry",
+                                     "axis", "axis", dim == 2 ? "x, z" : "x, y, z"));
     }
   }
   ts->finish();
+}
+
+// [[fluid]] blocks: boxes of water inside the tank.
+void read_fluid(Section& top, CaseConfig& c) {
   const Box& tank = c.tank.interior;
-
-  if (const toml::node* n = top.node("fluid")) {
-    auto arr = n->as_array();
-    if (!arr || !arr->is_array_of_tables())
-      top.fail("fluid", "expected one or more [[fluid]] blocks");
-    for (std::size_t i = 0; i < arr->size(); ++i) {
-      Section fs(*arr->get(i)->as_table(), fmt::format("fluid[{}]", i), path, override_map);
-      FluidBlock b;
-      b.box.lo = fs.vec("min", dim);
-      b.box.hi = fs.vec("max", dim);
-      for (int d = 0; d < dim; ++d) {
-        if (b.box.hi[d] <= b.box.lo[d]) fs.fail("max", "every entry must exceed min");
-        const Real tol = 1e-9 * (tank.hi[d] - tank.lo[d]);
-        if (b.box.lo[d] < tank.lo[d] - tol) fs.fail("min", "fluid block lies outside the tank");
-        if (b.box.hi[d] > tank.hi[d] + tol) fs.fail("max", "fluid block lies outside the tank");
-      }
-      fs.finish();
-      c.fluid.push_back(b);
+  for (auto& fs : top.blocks("fluid")) {
+    FluidBlock b;
+    b.box.lo = fs.vec("min", c.dimension);
+    b.box.hi = fs.vec("max", c.dimension);
+    for (int d = 0; d < c.dimension; ++d) {
+      if (component(b.box.hi, d) <= component(b.box.lo, d)) fs.fail("max", "every entry must exceed min");
+      const Real tol = 1e-9 * (component(tank.hi, d) - component(tank.lo, d));
+      if (component(b.box.lo, d) < component(tank.lo, d) - tol) fs.fail("min", "fluid block lies outside the tank");
+      if (component(b.box.hi, d) > component(tank.hi, d) + tol) fs.fail("max", "fluid block lies outside the tank");
     }
+    fs.finish();
+    c.fluid.push_back(b);
   }
+}
 
-  if (const toml::node* n = top.node("obstacle")) {
-    auto arr = n->as_array();
-    if (!arr || !arr->is_array_of_tables()) top.fail("obstacle", "expected one or more [[obstacle]] blocks");
-    MeshCache meshes;
-    for (std::size_t i = 0; i < arr->size(); ++i) {
-      Section os(*arr->get(i)->as_table(), fmt::format("obstacle[{}]", i), path, override_map);
-      const auto shifts = read_copies(os, dim);
-      if (shifts.empty()) {
-        c.obstacles.push_back(read_obstacle(os, dim, tank, {}, meshes));
-      } else {
-        for (std::size_t k = 0; k < shifts.size(); ++k) {
-          Section copy(*arr->get(i)->as_table(), fmt::format("obstacle[{}]", i), path, override_map);
-          copy.node("array");
-          copy.node("offsets");
-          auto o = read_obstacle(copy, dim, tank, shifts[k], meshes);
-          o.name += fmt::format("_{}", k + 1);
-          c.obstacles.push_back(o);
-          if (k + 1 == shifts.size()) copy.finish();
-        }
-        os.node("name"), os.node("shape");  // read through the copies
-      }
-      for (std::size_t j = 0; j + 1 < c.obstacles.size(); ++j)
-        if (c.obstacles[j].name == c.obstacles.back().name)
-          os.fail("name", fmt::format("obstacle name '{}' is used twice", c.obstacles.back().name));
-      if (shifts.empty()) os.finish();
-    }
-  }
-
+// [wet_bed], then the check that the case holds water at all.
+void read_wet_bed(Section& top, CaseConfig& c) {
+  const int vz = c.dimension - 1;
   if (auto ws = top.sub("wet_bed")) {
-    c.wet_bed_depth = ws->real("depth", 0.0, 0, tank.hi[vz] - tank.lo[vz]);
+    c.wet_bed_depth = ws->real("depth", 0.0, 0, component(c.tank.interior.hi, vz) - component(c.tank.interior.lo, vz));
     ws->finish();
   }
   if (c.fluid.empty() && c.wet_bed_depth <= 0)
     top.fail_section("the case has no water: add a [[fluid]] block or a [wet_bed] depth");
+}
 
+// [particles], and a bound on the particle count.
+void read_particles(Section& top, CaseConfig& c) {
+  const Box& tank = c.tank.interior;
   auto ps = top.sub("particles");
   if (!ps) top.fail("particles", "required section [particles] is missing");
   Real min_extent = 1e300;
-  for (int d = 0; d < dim; ++d) min_extent = std::min(min_extent, tank.hi[d] - tank.lo[d]);
+  for (int d = 0; d < c.dimension; ++d) min_extent = std::min(min_extent, component(tank.hi, d) - component(tank.lo, d));
   c.particles.dx = ps->real("dx", std::nullopt, 0, min_extent / 4, true);
   c.particles.lattice =
       ps->choice<Lattice>("lattice", Lattice::Cartesian, choices({Lattice::Cartesian, Lattice::Staggered}));
   c.particles.h_over_dx = ps->real("h_over_dx", 1.3, 0.5, 3.0);
   ps->finish();
-  {
-    double count = 1;
-    for (int d = 0; d < dim; ++d) count *= (tank.hi[d] - tank.lo[d]) / c.particles.dx + 4;
-    if (count > 2e9) ps->fail("dx", fmt::format("spacing too fine: up to {:.3g} particles in the tank", count));
-  }
+  double count = 1;
+  for (int d = 0; d < c.dimension; ++d) count *= (component(tank.hi, d) - component(tank.lo, d)) / c.particles.dx + 4;
+  if (count > 2e9) ps->fail("dx", fmt::format("spacing too fine: up to {:.3g} particles in the tank", count));
+}
 
-  if (auto bs = top.sub("boundary")) {
-    c.boundary.model = bs->choice<BoundaryKind>(
-        "model", BoundaryKind::Dynamic, choices({BoundaryKind::Dynamic, BoundaryKind::Mdbc, BoundaryKind::Repulsive}));
-    // mDBC wants walls as deep as the kernel support, at the fluid's number density.
-    const bool mdbc = c.boundary.model == BoundaryKind::Mdbc;
-    c.boundary.layers = static_cast<int>(bs->integer("layers", mdbc ? 3 : 2, 1, 8));
-    c.boundary.layout = bs->choice<WallLayout>("layout", mdbc ? WallLayout::Cartesian : WallLayout::Staggered,
-                                               choices({WallLayout::Staggered, WallLayout::Cartesian}));
-    // Repulsive walls (read whatever the model, like every other key).
-    auto& b = c.boundary;
-    b.spacing_ratio = bs->real("spacing_ratio", 0.5, 0.05, 1.0, true);
-    b.cutoff_ratio = bs->real("cutoff_ratio", 1.5, 0.25, 2.5, true);
-    b.strength = bs->real("strength", 2e-4, 0, 1);
-    b.depth_coefficient = bs->real("depth_coefficient", 1.0, 0, 10);
-    b.impact_coefficient = bs->real("impact_coefficient", 0.4, 0, 10);
-    bs->finish();
-  }
+// [boundary]: the wall model, its layers and the repulsive walls' force law.
+void read_boundary(Section& top, CaseConfig& c) {
+  auto bs = top.sub("boundary");
+  if (!bs) return;
+  auto& b = c.boundary;
+  b.model = bs->choice<BoundaryKind>("model", BoundaryKind::Dynamic,
+                                     choices({BoundaryKind::Dynamic, BoundaryKind::Mdbc, BoundaryKind::Repulsive}));
+  // mDBC wants walls as deep as the kernel support, at the fluid's number density.
+  const bool mdbc = b.model == BoundaryKind::Mdbc;
+  b.layers = static_cast<int>(bs->integer("layers", mdbc ? 3 : 2, 1, 8));
+  b.layout = bs->choice<WallLayout>("layout", mdbc ? WallLayout::Cartesian : WallLayout::Staggered,
+                                    choices({WallLayout::Staggered, WallLayout::Cartesian}));
+  // Repulsive walls (read whatever the model, like every other key).
+  b.spacing_ratio = bs->real("spacing_ratio", 0.5, 0.05, 1.0, true);
+  b.cutoff_ratio = bs->real("cutoff_ratio", 1.5, 0.25, 2.5, true);
+  b.strength = bs->real("strength", 2e-4, 0, 1);
+  b.depth_coefficient = bs->real("depth_coefficient", 1.0, 0, 10);
+  b.impact_coefficient = bs->real("impact_coefficient", 0.4, 0, 10);
+  bs->finish();
+}
 
+// The tables of [physics]: viscosity, density_diffusion, density_filter.
+void read_viscosity(Section& vs, ViscosityConfig& v) {
+  v.model = vs.choice<ViscosityKind>(
+      "model", ViscosityKind::Artificial,
+      choices({ViscosityKind::Artificial, ViscosityKind::Laminar, ViscosityKind::LaminarSps}));
+  v.alpha = vs.real("alpha", 0.1, 0, 10);
+  v.nu0 = vs.real("nu0", 0.893e-6, 0, 10);
+  v.cs = vs.real("cs", 0.12, 0, 1);
+  v.ci = vs.real("ci", 0.0066, 0, 1);
+  vs.finish();
+}
+
+void read_diffusion(Section& ds, DiffusionConfig& dd) {
+  dd.model = ds.choice<DiffusionKind>(
+      "model", DiffusionKind::None,
+      choices({DiffusionKind::None, DiffusionKind::MolteniColagrossi, DiffusionKind::Fourtakas}));
+  dd.delta = ds.real("delta", 0.1, 0, 1);
+  ds.finish();
+}
+
+void read_filter(Section& fs, FilterConfig& f) {
+  f.model = fs.choice<FilterModel>("model", FilterModel::None,
+                                   choices({FilterModel::None, FilterModel::Shepard, FilterModel::Mls}));
+  f.every = static_cast<int>(fs.integer("every", 30, 1, 1000000));
+  fs.finish();
+}
+
+// [physics]; c0 defaults to 10 sqrt(g h_swl) when neither c0 nor c0_coefficient is given.
+void read_physics(Section& top, CaseConfig& c) {
+  auto& ph = c.physics;
   if (auto phs = top.sub("physics")) {
-    auto& ph = c.physics;
     ph.rho0 = phs->real("rho0", 1000.0, 0, 1e5, true);
     ph.gravity = phs->real("gravity", 9.81, 0, 1000);
     ph.gamma = phs->real("gamma", 7.0, 1, 20, true);
@@ -855,116 +890,121 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
     ph.kernel = phs->choice<KernelKind>(
         "kernel", KernelKind::Wendland,
         choices({KernelKind::Wendland, KernelKind::CubicSpline, KernelKind::Quadratic, KernelKind::Gaussian}));
-    if (phs->has("viscosity")) {
-      auto vs = phs->sub("viscosity");
-      auto& v = ph.viscosity;
-      v.model = vs->choice<ViscosityKind>(
-          "model", ViscosityKind::Artificial,
-          choices({ViscosityKind::Artificial, ViscosityKind::Laminar, ViscosityKind::LaminarSps}));
-      v.alpha = vs->real("alpha", 0.1, 0, 10);
-      v.nu0 = vs->real("nu0", 0.893e-6, 0, 10);
-      v.cs = vs->real("cs", 0.12, 0, 1);
-      v.ci = vs->real("ci", 0.0066, 0, 1);
-      vs->finish();
-    }
-    if (phs->has("density_diffusion")) {
-      auto ds = phs->sub("density_diffusion");
-      auto& dd = ph.density_diffusion;
-      dd.model = ds->choice<DiffusionKind>(
-          "model", DiffusionKind::None,
-          choices({DiffusionKind::None, DiffusionKind::MolteniColagrossi, DiffusionKind::Fourtakas}));
-      dd.delta = ds->real("delta", 0.1, 0, 1);
-      ds->finish();
-    }
+    // has() first: an absent table is no candidate for "did you mean".
+    auto table = [&](const char* k) { return phs->has(k) ? phs->sub(k) : std::nullopt; };
+    if (auto vs = table("viscosity")) read_viscosity(*vs, ph.viscosity);
+    if (auto ds = table("density_diffusion")) read_diffusion(*ds, ph.density_diffusion);
     ph.kernel_correction = phs->boolean("kernel_correction", false);
-    if (phs->has("density_filter")) {
-      auto fs = phs->sub("density_filter");
-      auto& f = ph.density_filter;
-      f.model = fs->choice<FilterModel>("model", FilterModel::None,
-                                        choices({FilterModel::None, FilterModel::Shepard, FilterModel::Mls}));
-      f.every = static_cast<int>(fs->integer("every", 30, 1, 1000000));
-      fs->finish();
-    }
+    if (auto fs = table("density_filter")) read_filter(*fs, ph.density_filter);
     phs->finish();
   }
-  if (c.physics.c0 == 0 && c.physics.c0_coefficient == 0) c.physics.c0_coefficient = 10;
+  if (ph.c0 == 0 && ph.c0_coefficient == 0) ph.c0_coefficient = 10;
+}
 
-  if (auto tms = top.sub("time")) {
-    c.time.end = tms->real("end", 1.0, 0, 1e6, true);
-    c.time.cfl = tms->real("cfl", 0.2, 0, 1, true);
-    c.time.integrator = tms->choice<IntegratorKind>(
-        "integrator", IntegratorKind::PredictorCorrector,
-        choices({IntegratorKind::PredictorCorrector, IntegratorKind::Symplectic, IntegratorKind::Verlet,
-                 IntegratorKind::Beeman}));
-    c.time.verlet_euler_every = static_cast<int>(tms->integer("verlet_euler_every", 50, 1, 1000000));
-    c.time.max_steps = tms->integer("max_steps", 0, 0, 1L << 40);
-    tms->finish();
-  }
+// [time]
+void read_time(Section& top, CaseConfig& c) {
+  auto tms = top.sub("time");
+  if (!tms) return;
+  c.time.end = tms->real("end", 1.0, 0, 1e6, true);
+  c.time.cfl = tms->real("cfl", 0.2, 0, 1, true);
+  c.time.integrator = tms->choice<IntegratorKind>(
+      "integrator", IntegratorKind::PredictorCorrector,
+      choices({IntegratorKind::PredictorCorrector, IntegratorKind::Symplectic, IntegratorKind::Verlet,
+               IntegratorKind::Beeman}));
+  c.time.verlet_euler_every = static_cast<int>(tms->integer("verlet_euler_every", 50, 1, 1000000));
+  c.time.max_steps = tms->integer("max_steps", 0, 0, 1L << 40);
+  tms->finish();
+}
 
+// [output]: intervals, checkpoints and the water-level outputs.
+void read_output(Section& top, CaseConfig& c) {
   c.output.profile_spacing = c.particles.dx;
-  c.output.profile_y = dim == 3 ? 0.5 * (tank.lo[1] + tank.hi[1]) : 0;
-  if (auto os = top.sub("output")) {
-    c.output.frame_interval = os->real("frame_interval", 0.05, 0, 1e6);
-    c.output.series_interval = os->real("series_interval", 0.005, 0, 1e6);
-    c.output.frames = os->boolean("frames", true);
-    c.output.force_interval = os->real("force_interval", 0.001, 0, 1e6);
-    c.output.probe_interval = os->real("probe_interval", 0.005, 0, 1e6);
-    c.output.force_lowpass_hz = os->real("force_lowpass_hz", 0, 0, 1e9);
-    c.output.checkpoint_interval = os->real("checkpoint_interval", 0, 0, 1e6);
-    c.output.checkpoint_wall = os->real("checkpoint_wall", 600, 0, 1e9);
-    read_water_level_output(*os, c);
-    // 0 means every step (frames: first and last). Anything else must let the
-    // next output time advance: at least 1e-7 s and 1e-9 of the end time (a
-    // smaller step vanishes in the time's rounding and the run never ends).
-    const Real min_interval = std::max(1e-7, 1e-9 * c.time.end);
-    for (const auto& [key, v] : {std::pair<const char*, Real>{"frame_interval", c.output.frame_interval},
-                                 {"series_interval", c.output.series_interval},
-                                 {"force_interval", c.output.force_interval},
-                                 {"probe_interval", c.output.probe_interval},
-                                 {"gauge_interval", c.output.gauge_interval}})
-      if (v > 0 && v < min_interval)
-        os->fail(key, fmt::format("interval {:.3g} s is below the smallest, {:.3g} s (1e-7 s and 1e-9 of time.end); "
-                                  "give 0 for every step",
-                                  v, min_interval));
-    os->finish();
-  } else {
+  c.output.profile_y = c.dimension == 3 ? 0.5 * (c.tank.interior.lo[1] + c.tank.interior.hi[1]) : 0;
+  auto os = top.sub("output");
+  if (!os) {
     c.output.gauge_interval = c.output.series_interval;
+    return;
   }
-  if (const toml::node* n = top.node("gauge")) read_gauges(top, *n, path, override_map, c);
+  c.output.frame_interval = os->real("frame_interval", 0.05, 0, 1e6);
+  c.output.series_interval = os->real("series_interval", 0.005, 0, 1e6);
+  c.output.frames = os->boolean("frames", true);
+  c.output.force_interval = os->real("force_interval", 0.001, 0, 1e6);
+  c.output.probe_interval = os->real("probe_interval", 0.005, 0, 1e6);
+  c.output.force_lowpass_hz = os->real("force_lowpass_hz", 0, 0, 1e9);
+  c.output.checkpoint_interval = os->real("checkpoint_interval", 0, 0, 1e6);
+  c.output.checkpoint_wall = os->real("checkpoint_wall", 600, 0, 1e9);
+  read_water_level_output(*os, c);
+  // 0 means every step (frames: first and last). Anything else must let the
+  // next output time advance: at least 1e-7 s and 1e-9 of the end time (a
+  // smaller step vanishes in the time's rounding and the run never ends).
+  const Real min_interval = std::max(1e-7, 1e-9 * c.time.end);
+  for (const auto& [key, v] : {std::pair<const char*, Real>{"frame_interval", c.output.frame_interval},
+                               {"series_interval", c.output.series_interval},
+                               {"force_interval", c.output.force_interval},
+                               {"probe_interval", c.output.probe_interval},
+                               {"gauge_interval", c.output.gauge_interval}})
+    if (v > 0 && v < min_interval)
+      os->fail(key, fmt::format("interval {:.3g} s is below the smallest, {:.3g} s (1e-7 s and 1e-9 of time.end); "
+                                "give 0 for every step",
+                                v, min_interval));
+  os->finish();
+}
 
-  if (const toml::node* n = top.node("probe")) {
-    auto arr = n->as_array();
-    if (!arr || !arr->is_array_of_tables()) top.fail("probe", "expected one or more [[probe]] blocks");
-    for (std::size_t i = 0; i < arr->size(); ++i) {
-      Section pr(*arr->get(i)->as_table(), fmt::format("probe[{}]", i), path, override_map);
-      ProbeConfig p;
-      p.name = pr.string("name", std::nullopt);
-      if (p.name.empty() || p.name.find_first_of(", \"") != std::string::npos)
-        pr.fail("name", "must be a non-empty name without commas, spaces or quotes");
-      for (const auto& q : c.probes)
-        if (q.name == p.name) pr.fail("name", fmt::format("a probe named '{}' exists already", p.name));
-      p.at = pr.vec("at", dim);
-      for (int d = 0; d < dim; ++d)
-        if (p.at[d] < tank.lo[d] || p.at[d] > tank.hi[d]) pr.fail("at", "the probe lies outside the tank");
-      p.line = source_line(pr.table());
-      pr.finish();
-      c.probes.push_back(p);
-    }
+// [[gauge]] blocks: a name and the horizontal position, inside the tank.
+void read_gauges(Section& top, CaseConfig& c) {
+  const Box& tank = c.tank.interior;
+  for (auto& gs : top.blocks("gauge")) {
+    GaugeConfig g;
+    g.name = gs.string("name", std::nullopt);
+    // The name is a CSV column header.
+    if (g.name.empty() || g.name.find_first_of(",\"\n\r") != std::string::npos)
+      gs.fail("name", "must be non-empty, without commas, quotes or line breaks");
+    for (const auto& other : c.gauges)
+      if (other.name == g.name) gs.fail("name", fmt::format("gauge name '{}' is used twice", g.name));
+    g.at[0] = gs.real("x", std::nullopt, tank.lo[0], tank.hi[0]);
+    if (c.dimension == 3) g.at[1] = gs.real("y", std::nullopt, tank.lo[1], tank.hi[1]);
+    gs.finish();
+    c.gauges.push_back(g);
   }
+}
 
-  if (auto hs = top.sub("health")) {
-    c.health.rho_min_ratio = hs->real("rho_min_ratio", 0.5, 0, 1, true);
-    c.health.rho_max_ratio = hs->real("rho_max_ratio", 1.5, 1, 100, true);
-    c.health.max_lost_fraction = hs->real("max_lost_fraction", 0.01, 0, 1);
-    hs->finish();
+// [[probe]] blocks: a name and a point inside the tank.
+void read_probes(Section& top, CaseConfig& c) {
+  const Box& tank = c.tank.interior;
+  for (auto& pr : top.blocks("probe")) {
+    ProbeConfig p;
+    p.name = pr.string("name", std::nullopt);
+    if (p.name.empty() || p.name.find_first_of(", \"") != std::string::npos)
+      pr.fail("name", "must be a non-empty name without commas, spaces or quotes");
+    for (const auto& q : c.probes)
+      if (q.name == p.name) pr.fail("name", fmt::format("a probe named '{}' exists already", p.name));
+    p.at = pr.vec("at", c.dimension);
+    for (int d = 0; d < c.dimension; ++d)
+      if (component(p.at, d) < component(tank.lo, d) || component(p.at, d) > component(tank.hi, d))
+        pr.fail("at", "the probe lies outside the tank");
+    p.line = source_line(pr.table());
+    pr.finish();
+    c.probes.push_back(p);
   }
-  top.finish();
+}
 
+// [health]
+void read_health(Section& top, CaseConfig& c) {
+  auto hs = top.sub("health");
+  if (!hs) return;
+  c.health.rho_min_ratio = hs->real("rho_min_ratio", 0.5, 0, 1, true);
+  c.health.rho_max_ratio = hs->real("rho_max_ratio", 1.5, 1, 100, true);
+  c.health.max_lost_fraction = hs->real("max_lost_fraction", 0.01, 0, 1);
+  hs->finish();
+}
+
+// Obstacles the chosen wall model cannot carry yet.
+void check_wall_model(const CaseConfig& c) {
   // mDBC's ghost offsets are fixed at setup: they follow a translation but not a turn.
   if (c.boundary.model == BoundaryKind::Mdbc)
     for (const auto& o : c.obstacles)
       if (o.motion_rotates || o.floating)
-        throw CaseError(path, o.line, "boundary.model",
+        throw CaseError(c.file, o.line, "boundary.model",
                         fmt::format("obstacle '{}' rotates (a motion angle column or floating), which the mdbc wall model "
                                     "does not follow yet; use model = \"dynamic\"",
                                     o.name));
@@ -973,62 +1013,125 @@ CaseConfig read_case(const std::string& path, const std::vector<std::string>& ov
   if (c.boundary.model == BoundaryKind::Repulsive)
     for (const auto& o : c.obstacles)
       if (o.floating)
-        throw CaseError(path, o.line, "boundary.model",
+        throw CaseError(c.file, o.line, "boundary.model",
                         fmt::format("obstacle '{}' is floating, which the repulsive wall model does not carry "
                                     "correctly yet; use model = \"dynamic\"",
                                     o.name));
+}
 
-  // Overlapping obstacles: a point inside two of them, on a grid of dx/2.
+// Whether two obstacles share a point: one inside both, on a grid of `step`
+// over the overlap of their bounding boxes.
+template <int D>
+bool obstacles_overlap(const ObstacleConfig& a, const ObstacleConfig& b, Real step) {
+  Vec<D> alo, ahi, blo, bhi, lo, hi;
+  obstacle_bounds<D>(a, alo, ahi);
+  obstacle_bounds<D>(b, blo, bhi);
+  std::array<long, 3> n{1, 1, 1};
+  for (int d = 0; d < D; ++d) {
+    lo[d] = std::max(alo[d], blo[d]);
+    hi[d] = std::min(ahi[d], bhi[d]);
+    if (hi[d] <= lo[d]) return false;
+    component(n, d) = static_cast<long>((hi[d] - lo[d]) / step) + 1;
+  }
+  for (long k = 0; k < (D == 3 ? n[2] : 1); ++k)
+    for (long jj = 0; jj < n[1]; ++jj)
+      for (long ii = 0; ii < n[0]; ++ii) {
+        Vec<D> p;
+        const long idx[3] = {ii, jj, k};
+        for (int d = 0; d < D; ++d) p[d] = std::min(hi[d], lo[d] + (static_cast<Real>(idx[d]) + 0.5) * step);
+        if (obstacle_distance<D>(a, p) < 0 && obstacle_distance<D>(b, p) < 0) return true;
+      }
+  return false;
+}
+
+// Overlapping obstacles, tested on a grid of dx/2.
+void check_overlaps(const CaseConfig& c) {
+  const Real step = 0.5 * c.particles.dx;
   for (std::size_t i = 0; i < c.obstacles.size(); ++i)
     for (std::size_t j = 0; j < i; ++j) {
-      auto overlap = [&](auto dim_tag) {
-        constexpr int D = decltype(dim_tag)::value;
-        Vec<D> alo, ahi, blo, bhi, lo, hi;
-        obstacle_bounds<D>(c.obstacles[i], alo, ahi);
-        obstacle_bounds<D>(c.obstacles[j], blo, bhi);
-        std::array<long, 3> n{1, 1, 1};
-        const Real step = 0.5 * c.particles.dx;
-        for (int d = 0; d < D; ++d) {
-          lo[d] = std::max(alo[d], blo[d]);
-          hi[d] = std::min(ahi[d], bhi[d]);
-          if (hi[d] <= lo[d]) return false;
-          n[static_cast<std::size_t>(d)] = static_cast<long>((hi[d] - lo[d]) / step) + 1;
-        }
-        for (long k = 0; k < (D == 3 ? n[2] : 1); ++k)
-          for (long jj = 0; jj < n[1]; ++jj)
-            for (long ii = 0; ii < n[0]; ++ii) {
-              Vec<D> p;
-              const long idx[3] = {ii, jj, k};
-              for (int d = 0; d < D; ++d) p[d] = std::min(hi[d], lo[d] + (static_cast<Real>(idx[d]) + 0.5) * step);
-              if (obstacle_distance<D>(c.obstacles[i], p) < 0 && obstacle_distance<D>(c.obstacles[j], p) < 0)
-                return true;
-            }
-        return false;
-      };
-      const bool hit = dim == 2 ? overlap(std::integral_constant<int, 2>{}) : overlap(std::integral_constant<int, 3>{});
-      if (hit)
-        throw CaseError(path, c.obstacles[i].line, fmt::format("obstacle[{}]", i),
-                        fmt::format("obstacle '{}' overlaps obstacle '{}'", c.obstacles[i].name, c.obstacles[j].name));
+      const auto& a = c.obstacles[i];
+      const auto& b = c.obstacles[j];
+      if (c.dimension == 2 ? obstacles_overlap<2>(a, b, step) : obstacles_overlap<3>(a, b, step))
+        throw CaseError(c.file, a.line, fmt::format("obstacle[{}]", i),
+                        fmt::format("obstacle '{}' overlaps obstacle '{}'", a.name, b.name));
     }
+}
 
-  // Derived quantities.
+// Derived quantities: h, the still-water level, c0 and Tait's B.
+void derive(CaseConfig& c) {
+  const int vz = c.dimension - 1;
   c.h = c.particles.h_over_dx * c.particles.dx;
   c.h_swl = c.wet_bed_depth;
-  for (const auto& b : c.fluid) c.h_swl = std::max(c.h_swl, b.box.hi[vz] - tank.lo[vz]);
+  for (const auto& b : c.fluid) c.h_swl = std::max(c.h_swl, component(b.box.hi, vz) - component(c.tank.interior.lo, vz));
   if (c.physics.c0_coefficient > 0) {
     if (c.physics.gravity <= 0)
-      throw CaseError(path, 0, "physics.c0_coefficient", "needs gravity > 0; give c0 in m/s instead");
+      throw CaseError(c.file, 0, "physics.c0_coefficient", "needs gravity > 0; give c0 in m/s instead");
     c.physics.c0 = c.physics.c0_coefficient * std::sqrt(c.physics.gravity * c.h_swl);
   }
-  if (c.physics.c0 <= 0) throw CaseError(path, 0, "physics.c0", "speed of sound must be positive");
+  if (c.physics.c0 <= 0) throw CaseError(c.file, 0, "physics.c0", "speed of sound must be positive");
   c.tait_b = c.physics.c0 * c.physics.c0 * c.physics.rho0 / c.physics.gamma;
+}
+
+// The parsed file with the overrides applied, and where each override came from.
+toml::table parse_case(const std::string& path, const std::vector<std::string>& overrides, OverrideMap& origin) {
+  {
+    std::ifstream probe(path);
+    if (!probe) throw CaseError(path, 0, "", "cannot open the case file");
+  }
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw CaseError(path, static_cast<int>(e.source().begin.line), "",
+                    fmt::format("TOML syntax error at column {}: {}", e.source().begin.column, e.description()));
+  }
+  for (const auto& o : overrides) {
+    apply_override(root, o);
+    std::string key = o.substr(0, o.find('='));
+    key.erase(key.find_last_not_of(" \t") + 1);
+    origin[key] = "--set " + o;
+  }
+  return root;
+}
+
+}  // namespace
+
+CaseConfig read_case(const std::string& path, const std::vector<std::string>& overrides) {
+  auto override_map = std::make_shared<OverrideMap>();
+  const toml::table root = parse_case(path, overrides, *override_map);
+  require_finite(root, "", path, *override_map);
+
+  CaseConfig c;
+  c.file = path;
+  Section top(root, "", path, override_map);
+  top.allow_only();
+  // A [sweep] table is read by read_sweep (solver/sweep.hpp); a single run ignores it.
+  if (const toml::node* sw = top.node("sweep")) c.sweep_line = std::max(1, source_line(*sw));
+  // Section by section, in this order: a later one may depend on an earlier one.
+  read_case_table(top, c);
+  read_tank(top, c);
+  read_fluid(top, c);
+  read_obstacles(top, c);
+  read_wet_bed(top, c);
+  read_particles(top, c);
+  read_boundary(top, c);
+  read_physics(top, c);
+  read_time(top, c);
+  read_output(top, c);
+  read_gauges(top, c);
+  read_probes(top, c);
+  read_health(top, c);
+  top.finish();
+  check_wall_model(c);
+  check_overlaps(c);
+  derive(c);
   return c;
 }
 
 namespace {
 std::string vec_str(const std::array<Real, 3>& v, int dim) {
   std::string s = "[";
-  for (int d = 0; d < dim; ++d) s += fmt::format("{}{}", d ? ", " : "", v[static_cast<std::size_t>(d)]);
+  for (int d = 0; d < dim; ++d) s += fmt::format("{}{}", d ? ", " : "", component(v, d));
   return s + "]";
 }
 std::string quoted(const std::string& s) {
@@ -1036,6 +1139,77 @@ std::string quoted(const std::string& s) {
   o << toml::value<std::string>(s);
   return o.str();
 }
+// One [[obstacle]] block of the resolved case.
+std::string obstacle_toml(const ObstacleConfig& placed, int dim) {
+  std::string s;
+  // Array copies are written as obstacles of their own, the shift baked in.
+  ObstacleConfig o = placed;
+  const auto& sh = placed.shift;
+  for (std::size_t k = 0; k < 3; ++k) {
+    o.lo[k] += sh[k];
+    o.hi[k] += sh[k];
+    o.center[k] += sh[k];
+    o.pivot[k] += sh[k];
+    o.translate[k] += sh[k];
+  }
+  for (auto& v : o.vertices) {
+    v[0] += sh[0];
+    v[1] += sh[1];
+  }
+  if (o.shape == ShapeKind::Cylinder && o.length == 0) o.lo[2] = placed.lo[2], o.hi[2] = placed.hi[2];
+  s += fmt::format("[[obstacle]]\nname = {}\n", damsph::quoted(o.name));
+  auto verts = [&] {
+    std::string v = "[";
+    for (std::size_t k = 0; k < o.vertices.size(); ++k)
+      v += fmt::format("{}[{}, {}]", k ? ", " : "", o.vertices[k][0], o.vertices[k][1]);
+    return v + "]";
+  };
+  switch (o.shape) {
+    case ShapeKind::Box:
+      s += fmt::format("shape = \"box\"\nmin = {}  # m\nmax = {}  # m\n", vec_str(o.lo, dim), vec_str(o.hi, dim));
+      break;
+    case ShapeKind::Polygon: s += fmt::format("shape = \"polygon\"\nvertices = {}  # m\n", verts()); break;
+    case ShapeKind::Cylinder:
+      if (o.length == 0)
+        s += fmt::format("shape = \"cylinder\"\ncenter = [{}, {}]  # m\nradius = {}  # m\n", o.center[0], o.center[1],
+                         o.radius);
+      else
+        s += fmt::format("shape = \"cylinder\"\ncenter = {}  # m\naxis = {}\nlength = {}  # m\nradius = {}  # m\n",
+                         vec_str(o.center, 3), vec_str(o.axis, 3), o.length, o.radius);
+      break;
+    case ShapeKind::Mesh:
+      s += fmt::format("shape = \"stl\"\nfile = {}\nscale = {}\ntranslate = {}  # m\n", damsph::quoted(o.file),
+                       vec_str(o.scale, 3), vec_str(o.translate, 3));
+      break;
+    case ShapeKind::Prism:
+      s += fmt::format("shape = \"prism\"\nvertices = {}  # m\nz_range = [{}, {}]  # m\n", verts(), o.lo[2], o.hi[2]);
+      break;
+    case ShapeKind::Sphere:
+      s += fmt::format("shape = \"sphere\"\ncenter = {}  # m\nradius = {}  # m\n", vec_str(o.center, 3), o.radius);
+      break;
+  }
+  s += fmt::format("rotation = {}  # degrees\n", o.rotation_deg);
+  if (o.pivot_given) s += fmt::format("pivot = {}  # m\n", vec_str(o.pivot, dim));
+  if (!o.motion.empty()) {
+    s += "motion = [";
+    for (std::size_t r = 0; r < o.motion.size(); ++r) {
+      s += r ? ", [" : "[";
+      const int last = dim + (o.motion_rotates ? 1 : 0);
+      for (int k = 0; k <= last; ++k) s += fmt::format("{}{}", k ? ", " : "", component(o.motion[r], k));
+      s += "]";
+    }
+    s += o.motion_rotates ? "]  # s, m, degrees\n" : "]  # s, m\n";
+    if (o.motion_rotates && dim == 3) s += fmt::format("motion_axis = {}\n", vec_str(o.motion_axis, 3));
+  }
+  if (o.floating) {
+    s += "floating = true\n";
+    if (o.density > 0) s += fmt::format("density = {}  # kg/m^3\n", o.density);
+    else s += fmt::format("mass = {}  # kg{}\n", o.mass, dim == 2 ? " per m of width" : "");
+  }
+  s += "\n";
+  return s;
+}
+
 }  // namespace
 
 std::string resolved_case_toml(const CaseConfig& c) {
@@ -1051,8 +1225,8 @@ std::string resolved_case_toml(const CaseConfig& c) {
   const char* axes3 = "xyz";
   bool first = true;
   for (int d = 0; d < dim; ++d)
-    for (int side = 0; side < 2; ++side)
-      if (c.tank.open[static_cast<std::size_t>(d)][static_cast<std::size_t>(side)]) {
+    for (std::size_t side = 0; side < 2; ++side)
+      if (component(c.tank.open, d)[side]) {
         const char ax = dim == 2 && d == 1 ? 'z' : axes3[d];
         s += fmt::format("{}\"{}{}\"", first ? "" : ", ", ax, side ? '+' : '-');
         first = false;
@@ -1060,74 +1234,7 @@ std::string resolved_case_toml(const CaseConfig& c) {
   s += "]\n\n";
   for (const auto& b : c.fluid)
     s += fmt::format("[[fluid]]\nmin = {}  # m\nmax = {}  # m\n\n", vec_str(b.box.lo, dim), vec_str(b.box.hi, dim));
-  for (const auto& placed : c.obstacles) {
-    // Array copies are written as obstacles of their own, the shift baked in.
-    ObstacleConfig o = placed;
-    const auto& sh = placed.shift;
-    for (int d = 0; d < 3; ++d) {
-      const auto k = static_cast<std::size_t>(d);
-      o.lo[k] += sh[k];
-      o.hi[k] += sh[k];
-      o.center[k] += sh[k];
-      o.pivot[k] += sh[k];
-      o.translate[k] += sh[k];
-    }
-    for (auto& v : o.vertices) {
-      v[0] += sh[0];
-      v[1] += sh[1];
-    }
-    if (o.shape == ShapeKind::Cylinder && o.length == 0) o.lo[2] = placed.lo[2], o.hi[2] = placed.hi[2];
-    s += fmt::format("[[obstacle]]\nname = {}\n", damsph::quoted(o.name));
-    auto verts = [&] {
-      std::string v = "[";
-      for (std::size_t k = 0; k < o.vertices.size(); ++k)
-        v += fmt::format("{}[{}, {}]", k ? ", " : "", o.vertices[k][0], o.vertices[k][1]);
-      return v + "]";
-    };
-    switch (o.shape) {
-      case ShapeKind::Box:
-        s += fmt::format("shape = \"box\"\nmin = {}  # m\nmax = {}  # m\n", vec_str(o.lo, dim), vec_str(o.hi, dim));
-        break;
-      case ShapeKind::Polygon: s += fmt::format("shape = \"polygon\"\nvertices = {}  # m\n", verts()); break;
-      case ShapeKind::Cylinder:
-        if (o.length == 0)
-          s += fmt::format("shape = \"cylinder\"\ncenter = [{}, {}]  # m\nradius = {}  # m\n", o.center[0], o.center[1],
-                           o.radius);
-        else
-          s += fmt::format("shape = \"cylinder\"\ncenter = {}  # m\naxis = {}\nlength = {}  # m\nradius = {}  # m\n",
-                           vec_str(o.center, 3), vec_str(o.axis, 3), o.length, o.radius);
-        break;
-      case ShapeKind::Mesh:
-        s += fmt::format("shape = \"stl\"\nfile = {}\nscale = {}\ntranslate = {}  # m\n", damsph::quoted(o.file),
-                         vec_str(o.scale, 3), vec_str(o.translate, 3));
-        break;
-      case ShapeKind::Prism:
-        s += fmt::format("shape = \"prism\"\nvertices = {}  # m\nz_range = [{}, {}]  # m\n", verts(), o.lo[2], o.hi[2]);
-        break;
-      case ShapeKind::Sphere:
-        s += fmt::format("shape = \"sphere\"\ncenter = {}  # m\nradius = {}  # m\n", vec_str(o.center, 3), o.radius);
-        break;
-    }
-    s += fmt::format("rotation = {}  # degrees\n", o.rotation_deg);
-    if (o.pivot_given) s += fmt::format("pivot = {}  # m\n", vec_str(o.pivot, dim));
-    if (!o.motion.empty()) {
-      s += "motion = [";
-      for (std::size_t r = 0; r < o.motion.size(); ++r) {
-        s += r ? ", [" : "[";
-        const int last = dim + (o.motion_rotates ? 1 : 0);
-        for (int k = 0; k <= last; ++k) s += fmt::format("{}{}", k ? ", " : "", o.motion[r][static_cast<std::size_t>(k)]);
-        s += "]";
-      }
-      s += o.motion_rotates ? "]  # s, m, degrees\n" : "]  # s, m\n";
-      if (o.motion_rotates && dim == 3) s += fmt::format("motion_axis = {}\n", vec_str(o.motion_axis, 3));
-    }
-    if (o.floating) {
-      s += "floating = true\n";
-      if (o.density > 0) s += fmt::format("density = {}  # kg/m^3\n", o.density);
-      else s += fmt::format("mass = {}  # kg{}\n", o.mass, dim == 2 ? " per m of width" : "");
-    }
-    s += "\n";
-  }
+  for (const auto& placed : c.obstacles) s += obstacle_toml(placed, dim);
   s += fmt::format("[wet_bed]\ndepth = {}  # m\n\n", c.wet_bed_depth);
   s += fmt::format("[particles]\ndx = {}  # m\nlattice = \"{}\"\nh_over_dx = {}\n\n", c.particles.dx,
                    name_of(c.particles.lattice), c.particles.h_over_dx);

@@ -17,6 +17,13 @@ namespace damsph {
 // the 1 % compressibility that weakly-compressible SPH relies on.
 using Real = double;
 
+// Entry d of an array indexed by axis: the case's vectors are
+// std::array<Real, 3>, and the loops over the dimension count with int.
+template <class Array>
+constexpr decltype(auto) component(Array& a, int d) {
+  return a[static_cast<std::size_t>(d)];
+}
+
 template <int Dim>
 struct Vec {
   static_assert(Dim == 2 || Dim == 3, "damsph supports 2D and 3D only");
