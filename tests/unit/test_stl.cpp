@@ -102,7 +102,7 @@ std::vector<std::array<double, Dim + 1>> sorted_particles(const Particles<Dim>& 
   std::vector<std::array<double, Dim + 1>> out;
   for (std::size_t i = 0; i < P.size(); ++i) {
     std::array<double, Dim + 1> r{};
-    for (int d = 0; d < Dim; ++d) r[static_cast<std::size_t>(d)] = P.x[d][i];
+    for (int d = 0; d < Dim; ++d) component(r, d) = P.x[d][i];
     r[Dim] = P.body[i];
     out.push_back(r);
   }

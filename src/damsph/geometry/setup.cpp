@@ -48,7 +48,7 @@ class PointHash {
  private:
   std::array<long, 3> cell_of(const Vec<Dim>& x) const {
     std::array<long, 3> c{0, 0, 0};
-    for (int d = 0; d < Dim; ++d) c[static_cast<std::size_t>(d)] = static_cast<long>(std::floor(x[d] / cell_));
+    for (int d = 0; d < Dim; ++d) component(c, d) = static_cast<long>(std::floor(x[d] / cell_));
     return c;
   }
   static std::uint64_t key(const std::array<long, 3>& c) {
@@ -106,7 +106,7 @@ std::vector<SurfacePoint<Dim>> tank_surface(const TankConfig& tank, Real spacing
   std::vector<SurfacePoint<Dim>> out;
   for (int d = 0; d < Dim; ++d)
     for (int side = 0; side < 2; ++side) {
-      if (tank.open[static_cast<std::size_t>(d)][static_cast<std::size_t>(side)]) continue;
+      if (component(tank.open, d)[static_cast<std::size_t>(side)]) continue;
       // Grid over the face's tangent axes, edges included.
       std::array<long, 3> cnt{1, 1, 1};
       std::array<Real, 3> step{0, 0, 0};
@@ -115,9 +115,9 @@ std::vector<SurfacePoint<Dim>> tank_surface(const TankConfig& tank, Real spacing
         if (e == d) continue;
         const Real len = b.hi[e] - b.lo[e];
         const long n = std::max(1L, static_cast<long>(std::ceil(len / spacing - 1e-9)));
-        cnt[static_cast<std::size_t>(e)] = n + 1;
-        step[static_cast<std::size_t>(e)] = len / static_cast<Real>(n);
-        window = std::max(window, step[static_cast<std::size_t>(e)]);
+        component(cnt, e) = n + 1;
+        component(step, e) = len / static_cast<Real>(n);
+        window = std::max(window, component(step, e));
       }
       for (long k = 0; k < (Dim == 3 ? cnt[2] : 1); ++k)
         for (long j = 0; j < cnt[1]; ++j)
@@ -126,7 +126,7 @@ std::vector<SurfacePoint<Dim>> tank_surface(const TankConfig& tank, Real spacing
             SurfacePoint<Dim> p{};
             for (int e = 0; e < Dim; ++e)
               p.x[e] = e == d ? (side == 0 ? b.lo[e] : b.hi[e])
-                              : b.lo[e] + static_cast<Real>(idx[e]) * step[static_cast<std::size_t>(e)];
+                              : b.lo[e] + static_cast<Real>(idx[e]) * component(step, e);
             p.n[d] = side == 0 ? 1 : -1;
             p.spacing = window;
             out.push_back(p);
@@ -154,8 +154,8 @@ std::vector<SurfacePoint<Dim>> obstacle_surface(const ObstacleConfig& o, Real sp
   obstacle_bounds<Dim>(o, lo, hi);
   std::array<long, 3> i0{0, 0, 0}, i1{0, 0, 0};
   for (int d = 0; d < Dim; ++d) {
-    i0[static_cast<std::size_t>(d)] = static_cast<long>(std::floor(lo[d] / c)) - 2;
-    i1[static_cast<std::size_t>(d)] = static_cast<long>(std::ceil(hi[d] / c)) + 2;
+    component(i0, d) = static_cast<long>(std::floor(lo[d] / c)) - 2;
+    component(i1, d) = static_cast<long>(std::ceil(hi[d] / c)) + 2;
   }
   std::vector<SurfacePoint<Dim>> out;
   PointHash<Dim> kept(c);
@@ -188,11 +188,11 @@ template <int Dim>
 void fill_lattice(const Box& box, Real dx, Lattice lattice, const std::function<void(const Vec<Dim>&)>& emit) {
   const Real a = lattice == Lattice::Cartesian ? dx : dx * std::pow(2.0, 1.0 / Dim);
   std::array<long, 3> n{1, 1, 1};
-  for (int d = 0; d < Dim; ++d) n[static_cast<std::size_t>(d)] = count_nodes(box.lo[d], box.hi[d], a);
+  for (int d = 0; d < Dim; ++d) component(n, d) = count_nodes(box.lo[d], box.hi[d], a);
   // Centre the nodes in the box when it is not a multiple of the spacing.
   Vec<Dim> start;
   for (int d = 0; d < Dim; ++d)
-    start[d] = box.lo[d] + 0.5 * ((box.hi[d] - box.lo[d]) - static_cast<Real>(n[static_cast<std::size_t>(d)]) * a);
+    start[d] = box.lo[d] + 0.5 * ((box.hi[d] - box.lo[d]) - static_cast<Real>(component(n, d)) * a);
   const int sublattices = lattice == Lattice::Cartesian ? 1 : 2;
   for (int s = 0; s < sublattices; ++s) {
     const Real off = lattice == Lattice::Cartesian ? 0.5 : (s == 0 ? 0.25 : 0.75);
@@ -223,7 +223,7 @@ std::vector<Vec<Dim>> tank_walls(const TankConfig& tank, Real dx, int layers, Wa
     const long n = count_nodes(b.lo[d], b.hi[d], dx);
     const Real start = b.lo[d] + 0.5 * ((b.hi[d] - b.lo[d]) - static_cast<Real>(n) * dx);
     for (int type = 0; type < (staggered ? 2 : 1); ++type) {
-      auto& nodes = axis[static_cast<std::size_t>(d)][static_cast<std::size_t>(type)];
+      auto& nodes = component(axis, d)[static_cast<std::size_t>(type)];
       const long inner = type == 0 ? n : n + 1;
       for (long i = 0; i < inner; ++i)
         nodes.push_back({start + (static_cast<Real>(i) + (type == 0 ? 0.5 : 0.0)) * dx, 0, -1});
@@ -239,7 +239,7 @@ std::vector<Vec<Dim>> tank_walls(const TankConfig& tank, Real dx, int layers, Wa
   std::vector<Vec<Dim>> out;
   for (int type = 0; type < (staggered ? 2 : 1); ++type) {
     std::array<std::size_t, 3> cnt{1, 1, 1};
-    for (int d = 0; d < Dim; ++d) cnt[static_cast<std::size_t>(d)] = axis[static_cast<std::size_t>(d)][static_cast<std::size_t>(type)].size();
+    for (int d = 0; d < Dim; ++d) component(cnt, d) = component(axis, d)[static_cast<std::size_t>(type)].size();
     for (std::size_t k = 0; k < cnt[2]; ++k)
       for (std::size_t j = 0; j < cnt[1]; ++j)
         for (std::size_t i = 0; i < cnt[0]; ++i) {
@@ -248,10 +248,10 @@ std::vector<Vec<Dim>> tank_walls(const TankConfig& tank, Real dx, int layers, Wa
           Real depth = 0;
           bool open = false;
           for (int d = 0; d < Dim; ++d) {
-            const Node& nd = axis[static_cast<std::size_t>(d)][static_cast<std::size_t>(type)][idx[d]];
+            const Node& nd = component(axis, d)[static_cast<std::size_t>(type)][idx[d]];
             x[d] = nd.x;
             depth = std::max(depth, nd.depth);
-            if (nd.side >= 0 && tank.open[static_cast<std::size_t>(d)][static_cast<std::size_t>(nd.side)]) open = true;
+            if (nd.side >= 0 && component(tank.open, d)[static_cast<std::size_t>(nd.side)]) open = true;
           }
           if (open || depth == 0) continue;
           // The deepest axis fixes the layer; its parity must match the lattice type.
@@ -302,8 +302,8 @@ std::vector<Vec<Dim>> obstacle_particles(const ObstacleConfig& o, Real dx, int l
   obstacle_bounds<Dim>(o, lo, hi);
   std::array<long, 3> i0{0, 0, 0}, i1{0, 0, 0};
   for (int d = 0; d < Dim; ++d) {
-    i0[static_cast<std::size_t>(d)] = static_cast<long>(std::floor(lo[d] / dx)) - 1;
-    i1[static_cast<std::size_t>(d)] = static_cast<long>(std::ceil(hi[d] / dx)) + 1;
+    component(i0, d) = static_cast<long>(std::floor(lo[d] / dx)) - 1;
+    component(i1, d) = static_cast<long>(std::ceil(hi[d] / dx)) + 1;
   }
   std::vector<Vec<Dim>> out;
   for (int type = 0; type < (staggered ? 2 : 1); ++type)
@@ -482,8 +482,8 @@ Box particle_domain(const CaseConfig& c) {
   for (int d = 0; d < Dim; ++d) {
     const Real extent = c.tank.interior.hi[d] - c.tank.interior.lo[d];
     const Real open_margin = 0.5 * extent + 2 * c.h;
-    b.lo[d] -= c.tank.open[static_cast<std::size_t>(d)][0] ? open_margin : thick;
-    b.hi[d] += c.tank.open[static_cast<std::size_t>(d)][1] ? open_margin : thick;
+    b.lo[d] -= component(c.tank.open, d)[0] ? open_margin : thick;
+    b.hi[d] += component(c.tank.open, d)[1] ? open_margin : thick;
   }
   return b;
 }
@@ -527,7 +527,7 @@ void warnings_dim(const CaseConfig& c, std::vector<std::string>& w) {
   const char* axes = Dim == 2 ? "xz" : "xyz";
   for (const auto& p : c.probes) {
     Vec<Dim> x;
-    for (int d = 0; d < Dim; ++d) x[d] = p.at[static_cast<std::size_t>(d)];
+    for (int d = 0; d < Dim; ++d) x[d] = component(p.at, d);
     for (const auto& o : c.obstacles)
       if (obstacle_distance<Dim>(o, x) < 0)
         w.push_back(fmt::format("probe '{}' lies inside obstacle '{}': it will read no water", p.name, o.name));

@@ -52,16 +52,16 @@ template <int Dim>
 Vec<Dim> pivot_of(const ObstacleConfig& o) {
   Vec<Dim> p;
   if (o.pivot_given) {
-    for (int d = 0; d < Dim; ++d) p[d] = o.pivot[static_cast<std::size_t>(d)];
+    for (int d = 0; d < Dim; ++d) p[d] = component(o.pivot, d);
     return p;
   }
   switch (o.shape) {
     case ShapeKind::Box:
-      for (int d = 0; d < Dim; ++d) p[d] = 0.5 * (o.lo[static_cast<std::size_t>(d)] + o.hi[static_cast<std::size_t>(d)]);
+      for (int d = 0; d < Dim; ++d) p[d] = 0.5 * (component(o.lo, d) + component(o.hi, d));
       break;
     case ShapeKind::Cylinder:
     case ShapeKind::Sphere:
-      for (int d = 0; d < Dim; ++d) p[d] = o.center[static_cast<std::size_t>(d)];
+      for (int d = 0; d < Dim; ++d) p[d] = component(o.center, d);
       if (o.shape == ShapeKind::Cylinder && o.length == 0 && Dim == 3) p[Dim - 1] = 0.5 * (o.lo[2] + o.hi[2]);
       break;
     case ShapeKind::Mesh:
@@ -99,8 +99,8 @@ template <int Dim>
 Real box_distance(const std::array<Real, 3>& lo, const std::array<Real, 3>& hi, const Vec<Dim>& x) {
   Real outside2 = 0, inside = -std::numeric_limits<Real>::infinity();
   for (int d = 0; d < Dim; ++d) {
-    const Real c = 0.5 * (lo[static_cast<std::size_t>(d)] + hi[static_cast<std::size_t>(d)]);
-    const Real e = 0.5 * (hi[static_cast<std::size_t>(d)] - lo[static_cast<std::size_t>(d)]);
+    const Real c = 0.5 * (component(lo, d) + component(hi, d));
+    const Real e = 0.5 * (component(hi, d) - component(lo, d));
     const Real q = std::abs(x[d] - c) - e;
     outside2 += q > 0 ? q * q : 0;
     inside = std::max(inside, q);
@@ -112,7 +112,7 @@ Real box_distance(const std::array<Real, 3>& lo, const std::array<Real, 3>& hi, 
 template <int Dim>
 Real obstacle_distance(const ObstacleConfig& o, const Vec<Dim>& xw) {
   Vec<Dim> xs = xw;
-  for (int d = 0; d < Dim; ++d) xs[d] -= o.shift[static_cast<std::size_t>(d)];
+  for (int d = 0; d < Dim; ++d) xs[d] -= component(o.shift, d);
   const Vec<Dim> x = to_shape_frame<Dim>(o, xs);
   switch (o.shape) {
     case ShapeKind::Box: return box_distance<Dim>(o.lo, o.hi, x);
@@ -125,9 +125,9 @@ Real obstacle_distance(const ObstacleConfig& o, const Vec<Dim>& xw) {
       if constexpr (Dim == 3) {
         // Radial and axial distances to the capped cylinder.
         Real t = 0, r2 = 0;
-        for (int d = 0; d < 3; ++d) t += (x[d] - o.center[static_cast<std::size_t>(d)]) * o.axis[static_cast<std::size_t>(d)];
+        for (int d = 0; d < 3; ++d) t += (x[d] - component(o.center, d)) * component(o.axis, d);
         for (int d = 0; d < 3; ++d) {
-          const Real e = x[d] - o.center[static_cast<std::size_t>(d)] - t * o.axis[static_cast<std::size_t>(d)];
+          const Real e = x[d] - component(o.center, d) - t * component(o.axis, d);
           r2 += e * e;
         }
         const Real q = std::sqrt(r2) - o.radius, a = std::abs(t) - 0.5 * o.length;
@@ -141,7 +141,7 @@ Real obstacle_distance(const ObstacleConfig& o, const Vec<Dim>& xw) {
       break;
     case ShapeKind::Sphere: {
       Real r2 = 0;
-      for (int d = 0; d < Dim; ++d) r2 += (x[d] - o.center[static_cast<std::size_t>(d)]) * (x[d] - o.center[static_cast<std::size_t>(d)]);
+      for (int d = 0; d < Dim; ++d) r2 += (x[d] - component(o.center, d)) * (x[d] - component(o.center, d));
       return std::sqrt(r2) - o.radius;
     }
     case ShapeKind::Prism: {
@@ -219,7 +219,7 @@ void obstacle_bounds(const ObstacleConfig& o, Vec<Dim>& lo, Vec<Dim>& hi) {
     const Real dx = q[0] - p[0], dy = q[1] - p[1];
     q[0] = p[0] + c * dx - s * dy;
     q[1] = p[1] + s * dx + c * dy;
-    for (int d = 0; d < Dim; ++d) q[d] += o.shift[static_cast<std::size_t>(d)];
+    for (int d = 0; d < Dim; ++d) q[d] += component(o.shift, d);
     for (int d = 0; d < Dim; ++d) {
       lo[d] = std::min(lo[d], q[d]);
       hi[d] = std::max(hi[d], q[d]);
@@ -265,7 +265,7 @@ void obstacle_motion(const ObstacleConfig& o, Real t, Vec<Dim>& disp, Vec<Dim>& 
 template <int Dim>
 Vec<Dim> obstacle_pivot(const ObstacleConfig& o) {
   Vec<Dim> p = pivot_of<Dim>(o);
-  for (int d = 0; d < Dim; ++d) p[d] += o.shift[static_cast<std::size_t>(d)];
+  for (int d = 0; d < Dim; ++d) p[d] += component(o.shift, d);
   return p;
 }
 

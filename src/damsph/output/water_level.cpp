@@ -14,8 +14,8 @@ template <int Dim>
 Vec<Dim> grid_corner(const CaseConfig& c, Real margin, int side) {
   Vec<Dim> v;
   for (int d = 0; d < Dim; ++d)
-    v[d] = side == 0 ? c.tank.interior.lo[static_cast<std::size_t>(d)] - margin
-                     : c.tank.interior.hi[static_cast<std::size_t>(d)] + margin;
+    v[d] = side == 0 ? component(c.tank.interior.lo, d) - margin
+                     : component(c.tank.interior.hi, d) + margin;
   return v;
 }
 }  // namespace
@@ -48,19 +48,19 @@ void WaterLevel<Dim>::update(const std::vector<Vec<Dim>>& positions, const std::
   const std::size_t n = positions.size();
   std::array<std::vector<Real>, Dim> raw;
   for (int d = 0; d < Dim; ++d) {
-    raw[static_cast<std::size_t>(d)].resize(n);
-    for (std::size_t i = 0; i < n; ++i) raw[static_cast<std::size_t>(d)][i] = positions[i][d];
+    component(raw, d).resize(n);
+    for (std::size_t i = 0; i < n; ++i) component(raw, d)[i] = positions[i][d];
   }
   PositionsView<Dim> rv;
-  for (int d = 0; d < Dim; ++d) rv[static_cast<std::size_t>(d)] = raw[static_cast<std::size_t>(d)];
+  for (int d = 0; d < Dim; ++d) component(rv, d) = component(raw, d);
   std::vector<std::uint32_t> perm, cell;
   cells_.build(rv, perm, cell);
   vol_.resize(n);
   for (int d = 0; d < Dim; ++d) {
-    auto& xd = x_[static_cast<std::size_t>(d)];
+    auto& xd = component(x_, d);
     xd.resize(n);
-    for (std::size_t i = 0; i < n; ++i) xd[i] = raw[static_cast<std::size_t>(d)][perm[i]];
-    view_[static_cast<std::size_t>(d)] = xd;
+    for (std::size_t i = 0; i < n; ++i) xd[i] = component(raw, d)[perm[i]];
+    component(view_, d) = xd;
   }
   for (std::size_t i = 0; i < n; ++i) vol_[i] = volumes[perm[i]];
 }
@@ -93,10 +93,10 @@ Real WaterLevel<Dim>::bed(const Horizontal<Dim>& at) const {
     Vec<Dim> lo, hi;
     obstacle_bounds<Dim>(*o, lo, hi);
     bool over = true;
-    for (int d = 0; d < Dim - 1; ++d) over = over && at[static_cast<std::size_t>(d)] >= lo[d] && at[static_cast<std::size_t>(d)] <= hi[d];
+    for (int d = 0; d < Dim - 1; ++d) over = over && component(at, d) >= lo[d] && component(at, d) <= hi[d];
     if (!over || hi[vz] <= top) continue;
     Vec<Dim> p;
-    for (int d = 0; d < Dim - 1; ++d) p[d] = at[static_cast<std::size_t>(d)];
+    for (int d = 0; d < Dim - 1; ++d) p[d] = component(at, d);
     auto inside = [&](Real z) {
       p[vz] = z;
       return obstacle_distance<Dim>(*o, p) <= 0;
@@ -125,7 +125,7 @@ WaterColumn WaterLevel<Dim>::column(const Horizontal<Dim>& at) const {
   w.bed = bed(at);
   w.surface = w.bed;
   Vec<Dim> p;
-  for (int d = 0; d < Dim - 1; ++d) p[d] = at[static_cast<std::size_t>(d)];
+  for (int d = 0; d < Dim - 1; ++d) p[d] = component(at, d);
   // Above the tank's top edge by the kernel support at most: a splash over
   // an open top is still water in the column.
   const Real ceiling = cfg_->tank.interior.hi[vz] + kernel_.support();
@@ -193,7 +193,7 @@ std::string gauge_row(const WaterLevel<Dim>& wl, const CaseConfig& c, Real t) {
   std::string s = fmt::format("{:.9g}", t);
   for (const auto& g : c.gauges) {
     Horizontal<Dim> at{};
-    for (int d = 0; d < Dim - 1; ++d) at[static_cast<std::size_t>(d)] = g.at[static_cast<std::size_t>(d)];
+    for (int d = 0; d < Dim - 1; ++d) component(at, d) = component(g.at, d);
     s += fmt::format(",{:.6g}", wl.column(at).depth);
   }
   return s + "\n";

@@ -68,7 +68,7 @@ MemoryEstimate estimate(const CaseConfig& c) {
                                     : c.boundary.layers / face_cell;
   for (int d = 0; d < Dim; ++d)
     for (int side = 0; side < 2; ++side) {
-      if (c.tank.open[static_cast<std::size_t>(d)][static_cast<std::size_t>(side)]) continue;
+      if (component(c.tank.open, d)[static_cast<std::size_t>(side)]) continue;
       double area = 1;
       for (int e = 0; e < Dim; ++e)
         if (e != d) area *= tank.hi[e] - tank.lo[e] + 2 * wall;
@@ -80,7 +80,7 @@ MemoryEstimate estimate(const CaseConfig& c) {
     std::array<double, 3> e{};
     double vol = 1;
     for (int d = 0; d < Dim; ++d) {
-      e[static_cast<std::size_t>(d)] = hi[d] - lo[d];
+      component(e, d) = hi[d] - lo[d];
       vol *= hi[d] - lo[d];
     }
     double n = box_surface(e, Dim) * per_area;
