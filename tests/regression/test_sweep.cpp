@@ -16,6 +16,8 @@
 #include <thread>
 #include <unistd.h>
 
+#include "damsph/solver/batch.hpp"
+#include "damsph/solver/memory.hpp"
 #include "damsph/solver/sweep.hpp"
 #include "test_util.hpp"
 
@@ -299,4 +301,75 @@ TEST(Sweep, ResumesAfterTheProcessIsKilled) {
   EXPECT_NE(summary.find("\"complete\": true"), std::string::npos) << summary;
   EXPECT_NE(summary.find("block_2"), std::string::npos);
   EXPECT_EQ(summary.find("\"tank\""), std::string::npos) << "the tank walls are not an obstacle";
+}
+
+// The batch's time left: wall seconds per unit of work (particles x steps)
+// so far, the running run's share included, times the work still to do.
+TEST(Sweep, TimeLeftScalesTheWallTimeByTheWorkStillToDo) {
+  damsph::BatchEta eta(4);  // runs of work 1, 2 and 1
+  eta.start(1);
+  EXPECT_FALSE(eta.seconds_left(0, 5).has_value()) << "nothing done yet: no estimate";
+  ASSERT_TRUE(eta.seconds_left(0.5, 10).has_value());
+  EXPECT_DOUBLE_EQ(*eta.seconds_left(0.5, 10), 20 * (0.5 + 3));  // half a unit in 10 s: 20 s per unit
+  eta.finish(1, 20);
+  eta.start(2);
+  EXPECT_DOUBLE_EQ(*eta.seconds_left(0, 0), 20 * 3);
+  EXPECT_DOUBLE_EQ(*eta.seconds_left(0.25, 30), (20 + 30) / 1.5 * (1.5 + 1));
+  eta.finish(0.5, 30);  // unstable halfway: half its work done
+  eta.start(1);
+  EXPECT_DOUBLE_EQ(*eta.seconds_left(0, 0), 50.0 / 2 * 1);
+  eta.finish(1, 25);
+  EXPECT_DOUBLE_EQ(*eta.seconds_left(0, 0), 0);
+}
+
+// A run's work grows with its end time and, at a finer spacing, with its
+// particles and its steps (the time step scales with h).
+TEST(Sweep, RunWorkIsParticlesTimesSteps) {
+  const auto base = damsph::test::case_from_text(tiny_sweep());
+  const auto longer = damsph::test::case_from_text(tiny_sweep(), {"time.end=0.06"});
+  const auto finer = damsph::test::case_from_text(tiny_sweep(), {"particles.dx=0.005"});
+  EXPECT_DOUBLE_EQ(damsph::run_work(longer), 2 * damsph::run_work(base));
+  const double particles = damsph::estimate_memory(finer).particles() / damsph::estimate_memory(base).particles();
+  EXPECT_GT(particles, 2);
+  EXPECT_DOUBLE_EQ(damsph::run_work(finer) / damsph::run_work(base), 2 * particles);
+}
+
+// While a run runs, one line per update: its simulated time and the whole
+// sweep's time left, counting the runs still to run; one more when it ends.
+TEST(Sweep, ProgressLinesGiveTheRunAndTheTimeLeft) {
+  const auto dir = damsph::test::temp_dir("sweep_progress");
+  const auto file = damsph::test::write_text(dir / "s.toml", tiny_sweep("0.1", "[2, 3]", "0.1"));
+  auto opt = quiet(dir / "out");
+  opt.progress_every = 0.02;
+  std::vector<std::string> lines;
+  opt.progress = [&](const std::string& l) { lines.push_back(l); };
+  for (const auto& o : damsph::run_sweep(file.string(), opt)) EXPECT_EQ(o.status, "completed");
+  std::string all;
+  for (const auto& l : lines) {
+    all += l + "\n";
+    EXPECT_EQ(l.find_first_of("\r\n"), std::string::npos) << "one line per update: " << l;
+  }
+  const std::vector<std::pair<std::string, std::string>> runs{
+      {"[1/3] spacing-2D", "3 runs"}, {"[2/3] spacing-3D", "2 runs"}, {"[3/3] reference", "1 run"}};
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const auto& [tag, left] = runs[k];
+    double last_t = 0;
+    int updates = 0;
+    for (const auto& l : lines) {
+      if (l.rfind(tag + ": t = ", 0) != 0) continue;
+      ++updates;
+      const double t = std::stod(l.substr(tag.size() + 6));
+      EXPECT_GT(t, last_t) << l;
+      EXPECT_LE(t, 0.1) << l;
+      last_t = t;
+      EXPECT_NE(l.find(" / 0.1 s ("), std::string::npos) << l;
+      EXPECT_NE(l.find("; about "), std::string::npos) << l;
+      EXPECT_NE(l.find(" left for " + left), std::string::npos) << l;
+    }
+    EXPECT_GE(updates, 1) << tag << " reported no progress:\n" << all;
+    const std::string done_left = k == 0 ? "2 runs" : k == 1 ? "1 run" : "0 runs";
+    EXPECT_NE(all.find(tag + ": completed in "), std::string::npos) << all;
+    for (const auto& l : lines)
+      if (l.rfind(tag + ": completed in ", 0) == 0) EXPECT_NE(l.find("left for " + done_left), std::string::npos) << l;
+  }
 }

@@ -2,10 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 
 #include "damsph/io/files.hpp"
+#include "damsph/solver/memory.hpp"
 
 namespace damsph {
 
@@ -41,7 +43,17 @@ std::string clock(double s) {
                    : fmt::format("{}:{:02d}", t / 60, t % 60);
 }
 
+// "about 1:05 left for 3 runs", or "time left unknown" before any work is done.
+std::string time_left(const std::optional<double>& eta, std::size_t runs) {
+  const std::string what = fmt::format("{} run{}", runs, runs == 1 ? "" : "s");
+  return eta ? fmt::format("about {} left for {}", clock(*eta), what) : "time left unknown for " + what;
+}
+
 }  // namespace
+
+double run_work(const CaseConfig& c) {
+  return estimate_memory(c).particles() * c.time.end * c.physics.c0 / c.h;
+}
 
 std::vector<BatchOutcome> run_batch(const std::vector<BatchRun>& runs, const BatchOptions& opt) {
   std::error_code ec;
@@ -56,16 +68,18 @@ std::vector<BatchOutcome> run_batch(const std::vector<BatchRun>& runs, const Bat
   };
   // The states up front: the estimate of the time left counts the runs still to run.
   std::vector<std::string> resolved;
-  std::vector<RunFolderState> before;
+  std::vector<bool> counted;  // among the runs to run
   std::size_t to_run = 0;
+  double work_to_run = 0;
   for (const auto& r : runs) {
     resolved.push_back(resolved_case_toml(*r.config));
-    before.push_back(run_folder_state(opt.runs / r.name, resolved.back()));
-    to_run += opt.force || !finished_state(before.back()) ? 1 : 0;
+    counted.push_back(opt.force || !finished_state(run_folder_state(opt.runs / r.name, resolved.back())));
+    to_run += counted.back() ? 1 : 0;
+    work_to_run += counted.back() ? run_work(*r.config) : 0;
   }
   record();
   const auto t0 = std::chrono::steady_clock::now();
-  double run_wall = 0;  // wall time of the runs that ran, s
+  BatchEta eta(work_to_run);
   std::size_t ran = 0;
   const std::size_t width = fmt::format("{}", runs.size()).size();
   for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -81,29 +95,40 @@ std::vector<BatchOutcome> run_batch(const std::vector<BatchRun>& runs, const Bat
       o.status = summary_field(js, "status");
       o.wall_seconds = std::atof(summary_field(js, "wall_seconds").c_str());
       say(fmt::format("{}: {} earlier, skipped", tag, o.status));
+      if (counted[i]) {  // finished meanwhile by another call: nothing left to do here
+        eta.start(run_work(*r.config));
+        eta.finish(0, 0);
+        --to_run;
+      }
     } else {
       if (o.before != RunFolderState::Missing)
         say(fmt::format("{}: {} folder, running again", tag, name_of(o.before)));
       else
         say(fmt::format("{}: running", tag));
+      eta.start(counted[i] ? run_work(*r.config) : 0);
+      const std::size_t left = std::max(to_run, ran + 1) - ran;  // this one included
       RunOptions ro;
       ro.out = folder;
       ro.force = true;  // the folder is this run's own: a stopped or stale attempt
       ro.progress = false;
       ro.console_log = opt.console_log;
+      ro.report_every = opt.progress_every;
+      if (opt.progress)
+        ro.report = [&](const RunProgress& p) {
+          const double f = p.time / p.end;
+          say(fmt::format("{}: t = {:.4g} / {:.4g} s ({:.0f} %) after {}; {}", tag, p.time, p.end, 100 * f,
+                          clock(p.wall_seconds), time_left(eta.seconds_left(f, p.wall_seconds), left)));
+        };
       const RunSummary s = run_case(*r.config, ro);
       o.summary = s;
       o.ran = true;
       o.status = s.status;
       o.wall_seconds = s.wall_seconds;
-      run_wall += s.wall_seconds;
+      eta.finish(std::min(1.0, s.simulated_time / r.config->time.end), s.wall_seconds);
       ++ran;
       const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      const std::size_t left = to_run > ran ? to_run - ran : 0;
-      // Estimated from the runs finished in this call: the remaining ones are alike.
-      say(fmt::format("{}: {} in {:.1f} s; elapsed {}, about {} left for {} run{}", tag, s.status, s.wall_seconds,
-                      clock(elapsed), clock(run_wall / static_cast<double>(ran) * static_cast<double>(left)), left,
-                      left == 1 ? "" : "s"));
+      say(fmt::format("{}: {} in {:.1f} s; elapsed {}, {}", tag, s.status, s.wall_seconds, clock(elapsed),
+                      time_left(eta.seconds_left(0, 0), left - 1)));
     }
     done.push_back(o);
     record();

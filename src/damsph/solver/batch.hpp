@@ -6,8 +6,10 @@
 // suite.json, a CSV table) is rewritten before the first run and after each.
 #pragma once
 
+#include <algorithm>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,11 +47,46 @@ struct BatchOptions {
   std::filesystem::path runs;  // the runs go to RUNS/<name>/
   bool force = false;          // run finished runs again
   bool console_log = false;
-  // Called with each progress line (a run starts, ends or is skipped).
+  // Called with each progress line: a run starts, ends or is skipped, and
+  // every `progress_every` s of wall time while one runs (its simulated time
+  // and the batch's time left).
   std::function<void(const std::string&)> progress;
+  double progress_every = 30;
   // Rewrites the caller's report from the outcomes so far (the first
   // outcomes.size() runs, in order).
   std::function<void(const std::vector<BatchOutcome>&)> record;
+};
+
+// A run's work, for the time left: particles x the steps it takes, taken as
+// end time / (h / c0) since the time step scales with h / c0.
+double run_work(const CaseConfig& c);
+
+// The batch's time left, from what this call has run so far: the wall time
+// per unit of work of the runs done and of the running one's share done
+// (simulated time / end time), times the work still to do.
+class BatchEta {
+ public:
+  explicit BatchEta(double work_to_run) : to_start_(work_to_run) {}
+  void start(double work) {
+    to_start_ -= work;
+    current_ = work;
+  }
+  // The running run ends with `fraction` of its work done (less than 1 when it went unstable).
+  void finish(double fraction, double wall) {
+    done_work_ += fraction * current_;
+    done_wall_ += wall;
+    current_ = 0;
+  }
+  // Seconds left while the running run is `fraction` done after `wall` s;
+  // nullopt until some work is done.
+  std::optional<double> seconds_left(double fraction, double wall) const {
+    const double work = done_work_ + fraction * current_;
+    if (!(work > 0)) return std::nullopt;
+    return (done_wall_ + wall) / work * ((1 - fraction) * current_ + std::max(0.0, to_start_));
+  }
+
+ private:
+  double to_start_, current_ = 0, done_work_ = 0, done_wall_ = 0;
 };
 
 // Runs the batch in order, one run at a time with all threads. Throws

@@ -322,7 +322,8 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
 
   const bool tty = opt.progress && isatty(fileno(stderr));
   auto last_progress = std::chrono::steady_clock::now();
-  auto last_heartbeat = last_progress, last_checkpoint = last_progress, last_logged = last_progress;
+  auto last_heartbeat = last_progress, last_checkpoint = last_progress, last_logged = last_progress,
+       last_report = last_progress;
   // Progress lines go to the log file, and to stderr when that is not a terminal.
   std::vector<spdlog::sink_ptr> progress_sinks{file_sink};
   if (opt.progress && opt.console_log && !isatty(fileno(stderr))) progress_sinks.push_back(sinks.back());
@@ -370,6 +371,10 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
         last_logged = now;
         progress_log.info("progress: {}", line);
       }
+    }
+    if (opt.report && std::chrono::duration<double>(now - last_report).count() >= opt.report_every) {
+      last_report = now;
+      opt.report({sim.time(), c.time.end, sim.steps(), session_wall()});
     }
   }
   if (tty) std::fprintf(stderr, "\n");

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -12,11 +13,21 @@
 
 namespace damsph {
 
+// Where a running run stands, for a caller's own progress line.
+struct RunProgress {
+  double time = 0, end = 0;  // simulated, s
+  long steps = 0;
+  double wall_seconds = 0;   // of this session
+};
+
 struct RunOptions {
   std::filesystem::path out;
   bool force = false;      // replace an existing output folder
   bool progress = true;    // live progress line when stderr is a terminal
   bool console_log = true; // log lines on stderr as well as in the log file
+  // Called between steps every `report_every` s of wall time, when set.
+  std::function<void(const RunProgress&)> report;
+  double report_every = 30;
 };
 
 struct RunSummary {

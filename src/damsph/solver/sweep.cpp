@@ -440,6 +440,7 @@ std::vector<SweepOutcome> run_sweep(const std::string& case_file, const SweepOpt
   bo.force = opt.force;
   bo.console_log = opt.console_log;
   bo.progress = opt.progress;
+  bo.progress_every = opt.progress_every;
   bo.record = [&](const std::vector<BatchOutcome>& outcomes) {
     done.clear();
     for (std::size_t i = 0; i < outcomes.size(); ++i) {

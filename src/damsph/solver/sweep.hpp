@@ -100,8 +100,10 @@ struct SweepOptions {
   bool force = false;             // re-run completed runs too
   std::vector<std::string> sets;  // --set overrides for every run (after [sweep.quick], before the run's own)
   bool console_log = false;
-  // Called with each progress line (a run starts or ends).
+  // Called with each progress line (a run starts or ends, and every
+  // `progress_every` s of wall time while it runs).
   std::function<void(const std::string&)> progress;
+  double progress_every = 30;
 };
 
 struct SweepOutcome {
