@@ -950,17 +950,26 @@ void read_output(Section& top, CaseConfig& c) {
   os->finish();
 }
 
+// The `name` of a [[gauge]] or [[probe]] block: non-empty, none of the
+// `forbidden` characters (it heads a CSV column), and not in `taken` yet.
+template <class Named>
+std::string block_name(Section& s, const std::vector<Named>& taken, const char* forbidden, const char* rule,
+                       const char* used_twice) {
+  std::string name = s.string("name", std::nullopt);
+  if (name.empty() || name.find_first_of(forbidden) != std::string::npos) s.fail("name", rule);
+  for (const auto& other : taken)
+    if (other.name == name) s.fail("name", fmt::format(fmt::runtime(used_twice), name));
+  return name;
+}
+
 // [[gauge]] blocks: a name and the horizontal position, inside the tank.
 void read_gauges(Section& top, CaseConfig& c) {
   const Box& tank = c.tank.interior;
   for (auto& gs : top.blocks("gauge")) {
     GaugeConfig g;
-    g.name = gs.string("name", std::nullopt);
     // The name is a CSV column header.
-    if (g.name.empty() || g.name.find_first_of(",\"\n\r") != std::string::npos)
-      gs.fail("name", "must be non-empty, without commas, quotes or line breaks");
-    for (const auto& other : c.gauges)
-      if (other.name == g.name) gs.fail("name", fmt::format("gauge name '{}' is used twice", g.name));
+    g.name = block_name(gs, c.gauges, ",\"\n\r", "must be non-empty, without commas, quotes or line breaks",
+                        "gauge name '{}' is used twice");
     g.at[0] = gs.real("x", std::nullopt, tank.lo[0], tank.hi[0]);
     if (c.dimension == 3) g.at[1] = gs.real("y", std::nullopt, tank.lo[1], tank.hi[1]);
     gs.finish();
@@ -973,11 +982,8 @@ void read_probes(Section& top, CaseConfig& c) {
   const Box& tank = c.tank.interior;
   for (auto& pr : top.blocks("probe")) {
     ProbeConfig p;
-    p.name = pr.string("name", std::nullopt);
-    if (p.name.empty() || p.name.find_first_of(", \"") != std::string::npos)
-      pr.fail("name", "must be a non-empty name without commas, spaces or quotes");
-    for (const auto& q : c.probes)
-      if (q.name == p.name) pr.fail("name", fmt::format("a probe named '{}' exists already", p.name));
+    p.name = block_name(pr, c.probes, ", \"", "must be a non-empty name without commas, spaces or quotes",
+                        "a probe named '{}' exists already");
     p.at = pr.vec("at", c.dimension);
     for (int d = 0; d < c.dimension; ++d)
       if (component(p.at, d) < component(tank.lo, d) || component(p.at, d) > component(tank.hi, d))
