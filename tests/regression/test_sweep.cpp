@@ -369,7 +369,10 @@ TEST(Sweep, ProgressLinesGiveTheRunAndTheTimeLeft) {
     EXPECT_GE(updates, 1) << tag << " reported no progress:\n" << all;
     const std::string done_left = k == 0 ? "2 runs" : k == 1 ? "1 run" : "0 runs";
     EXPECT_NE(all.find(tag + ": completed in "), std::string::npos) << all;
-    for (const auto& l : lines)
-      if (l.rfind(tag + ": completed in ", 0) == 0) EXPECT_NE(l.find("left for " + done_left), std::string::npos) << l;
+    for (const auto& l : lines) {
+      if (l.rfind(tag + ": completed in ", 0) == 0) {
+        EXPECT_NE(l.find("left for " + done_left), std::string::npos) << l;
+      }
+    }
   }
 }
