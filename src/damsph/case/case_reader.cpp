@@ -1,5 +1,6 @@
-// TOML case reader: overrides, schema checks with file/line/key in every
-// error, unknown-key detection, and derived quantities.
+// TOML case reader: overrides, type and range checks with file/line/key in
+// every error, unknown-key detection (every key read is one case_schema()
+// lists), one function per section, and derived quantities.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -9,7 +10,6 @@
 #include <map>
 #include <memory>
 #include <set>
-#include <type_traits>
 #include <sstream>
 #include <stdexcept>
 #include <string_view>
@@ -270,8 +270,6 @@ class Section {
       if (!used_.count(key)) unknown(key, n, k.source().begin.line, used_);
     }
   }
-  // The keys this section asked for (present or not): what it allows.
-  const std::set<std::string>& keys_read() const { return used_; }
 
   const toml::table& table() const { return t_; }
   const std::string& file() const { return file_; }
