@@ -35,9 +35,16 @@ template <int Dim>
 class CellList {
  public:
   // The grid covers [lo, hi]; positions outside are clamped into the edge
-  // cells (still correct, only slower). radius is the interaction radius.
-  CellList(const Vec<Dim>& lo, const Vec<Dim>& hi, Real radius) : lo_(lo), radius_(radius) {
-    inv_cell_ = 1 / radius;
+  // cells (still correct, only slower). radius is the interaction radius;
+  // cells are radius / split wide and a query spans split cells each way.
+  // In 3D, cells of half the radius (5 x 5 x 5 of them, 125 (r/2)^3 = 15.6
+  // r^3) test 42 % fewer candidates than 3 x 3 x 3 cells of the radius (27
+  // r^3) for the same 4.2 r^3 sphere; in 2D the gain (30 %) does not pay for
+  // four times the cell starts.
+  CellList(const Vec<Dim>& lo, const Vec<Dim>& hi, Real radius, int split = Dim == 3 ? 2 : 1)
+      : lo_(lo), radius_(radius), split_(split) {
+    if (split < 1) throw std::invalid_argument("cell split must be at least 1");
+    inv_cell_ = split / radius;
     std::size_t total = 1;
     for (int d = 0; d < Dim; ++d) {
       n_[d] = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil((hi[d] - lo[d]) * inv_cell_)));
@@ -136,8 +143,9 @@ class CellList {
     std::array<std::int64_t, Dim> ci;
     for (int d = 0; d < Dim; ++d) ci[d] = cell_coord(p[d], d);
     const Real r2max = radius_ * radius_;
-    const std::int64_t x_lo = std::max<std::int64_t>(ci[0] - 1, 0);
-    const std::int64_t x_hi = std::min<std::int64_t>(ci[0] + 1, n_[0] - 1);
+    const std::int64_t s = split_;
+    const std::int64_t x_lo = std::max<std::int64_t>(ci[0] - s, 0);
+    const std::int64_t x_hi = std::min<std::int64_t>(ci[0] + s, n_[0] - 1);
     auto range = [&](std::size_t first, std::size_t last, auto& f) DAMSPH_INLINE {
       const auto b = cell_start_[first];
       const auto e = cell_start_[last];
@@ -159,13 +167,13 @@ class CellList {
       range(first, last, on_fluid);
       if (groups_ == 2 && walls) range(first + cells_, last + cells_, on_wall);
     };
-    const std::int64_t y_lo = std::max<std::int64_t>(ci[1] - 1, 0);
-    const std::int64_t y_hi = std::min<std::int64_t>(ci[1] + 1, n_[1] - 1);
+    const std::int64_t y_lo = std::max<std::int64_t>(ci[1] - s, 0);
+    const std::int64_t y_hi = std::min<std::int64_t>(ci[1] + s, n_[1] - 1);
     if constexpr (Dim == 2) {
       for (std::int64_t cy = y_lo; cy <= y_hi; ++cy) row(cy * stride_[1]);
     } else {
-      const std::int64_t z_lo = std::max<std::int64_t>(ci[2] - 1, 0);
-      const std::int64_t z_hi = std::min<std::int64_t>(ci[2] + 1, n_[2] - 1);
+      const std::int64_t z_lo = std::max<std::int64_t>(ci[2] - s, 0);
+      const std::int64_t z_hi = std::min<std::int64_t>(ci[2] + s, n_[2] - 1);
       for (std::int64_t cz = z_lo; cz <= z_hi; ++cz)
         for (std::int64_t cy = y_lo; cy <= y_hi; ++cy) row(cz * stride_[2] + cy * stride_[1]);
     }
@@ -178,6 +186,7 @@ class CellList {
  private:
   Vec<Dim> lo_;
   Real radius_, inv_cell_;
+  int split_;
   std::array<std::int64_t, Dim> n_{}, stride_{};
   std::size_t cells_ = 1;  // cells in the grid
   std::size_t groups_ = 1;  // 2: fluid and boundary binned apart

@@ -5,9 +5,9 @@
 // never reorders the store: a reorder, even one that keeps every field,
 // changes later neighbour orders and so the bits of the solution.
 //
-// The index and its work space are borrowed (build()'s vectors): sampling
-// reuses the solver's sort buffers, which the next sort rewrites anyway, so
-// it adds no per-particle memory.
+// Everything it holds is borrowed: the grid (cell starts) and the index are
+// the solver's CellList and sort buffers, which the solver's next sort
+// rewrites before it reads them again, so sampling adds no memory.
 #pragma once
 
 #include <cstdint>
@@ -21,18 +21,17 @@ namespace damsph {
 template <int Dim>
 class IndexCells {
  public:
-  IndexCells(const Vec<Dim>& lo, const Vec<Dim>& hi, Real radius) : grid_(lo, hi, radius) {}
-
-  // Bins the positions (stable: within a cell, store order; with `kind`,
-  // fluid and boundary apart as in CellList). `order` and `cell` must stay
-  // untouched while the index is queried.
-  void build(const PositionsView<Dim>& x, std::vector<std::uint32_t>& order, std::vector<std::uint32_t>& cell,
-             std::span<const std::uint8_t> kind = {}) {
-    grid_.build(x, order, cell, kind);
+  // Bins the positions into `grid` (stable: within a cell, store order;
+  // with `kind`, fluid and boundary apart as in CellList). `grid`, `order`
+  // and `cell` must stay untouched while the index is queried.
+  IndexCells(CellList<Dim>& grid, const PositionsView<Dim>& x, std::vector<std::uint32_t>& order,
+             std::vector<std::uint32_t>& cell, std::span<const std::uint8_t> kind = {})
+      : grid_(&grid) {
+    grid.build(x, order, cell, kind);
     order_ = order.data();
   }
 
-  bool split_by_kind() const { return grid_.split_by_kind(); }
+  bool split_by_kind() const { return grid_->split_by_kind(); }
 
   // f(j, x_i - x_j, r2) for every j != i within the radius (store indices).
   template <class F>
@@ -54,14 +53,11 @@ class IndexCells {
   void for_each_near_split(const PositionsView<Dim>& x, const Vec<Dim>& p, std::size_t skip, bool walls,
                            FF&& on_fluid, FW&& on_wall) const {
     const std::uint32_t* order = order_;
-    grid_.visit_near(x, p, skip, walls, on_fluid, on_wall, [order](std::uint32_t k) { return order[k]; });
+    grid_->visit_near(x, p, skip, walls, on_fluid, on_wall, [order](std::uint32_t k) { return order[k]; });
   }
 
-  // Its own memory: the grid's cell starts (the index is borrowed).
-  std::size_t bytes() const { return grid_.bytes(); }
-
  private:
-  CellList<Dim> grid_;
+  const CellList<Dim>* grid_;
   const std::uint32_t* order_ = nullptr;
 };
 

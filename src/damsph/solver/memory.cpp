@@ -109,11 +109,12 @@ MemoryEstimate estimate(const CaseConfig& c) {
   // On top of the fields, at different times: the set-up's position lists
   // (with vector growth) or a frame's document (its data, then the file text).
   const double extra = std::max(2.0 * Dim * sizeof(Real), 2 * output);
-  // The cell list: two start indices (fluid and boundary groups) per cell of
-  // width 2h over the particle domain.
+  // The cell list: two start indices (fluid and boundary groups) per cell
+  // over the particle domain, cells 2h wide (h in 3D).
   const Box dom = particle_domain<Dim>(c);
   double cells = 2;
-  for (int d = 0; d < Dim; ++d) cells *= std::ceil((dom.hi[d] - dom.lo[d]) / (2 * c.h)) + 1;
+  const double width = 2 * c.h / (Dim == 3 ? 2 : 1);  // CellList's default split
+  for (int d = 0; d < Dim; ++d) cells *= std::ceil((dom.hi[d] - dom.lo[d]) / width) + 1;
   m.bytes = m.particles() * (m.bytes_per_particle + extra) + cells * sizeof(std::uint32_t);
   return m;
 }

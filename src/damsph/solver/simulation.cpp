@@ -133,8 +133,7 @@ std::size_t Simulation<Dim>::fluid_count() const {
 template <int Dim>
 double Simulation<Dim>::bytes_per_particle() const {
   const double n = static_cast<double>(std::max<std::size_t>(1, P_->size()));
-  const auto search = cells_.bytes() + (perm_.capacity() + cell_scratch_.capacity()) * sizeof(std::uint32_t) +
-                      (sample_cells_ ? sample_cells_->bytes() : 0);
+  const auto search = cells_.bytes() + (perm_.capacity() + cell_scratch_.capacity()) * sizeof(std::uint32_t);
   return (static_cast<double>(P_->bytes()) + static_cast<double>(search)) / n;
 }
 
@@ -145,6 +144,7 @@ void Simulation<Dim>::sort_by_cell(bool keep_step_state) {
   PositionsView<Dim> X;
   for (int d = 0; d < Dim; ++d) X[d] = P_->x[d];
   cells_.build(X, perm_, cell_scratch_, P_->kind);
+  cells_match_store_ = true;
   P_->registry.apply_permutation(perm_, keep_step_state, &cell_scratch_);
 }
 
@@ -170,18 +170,19 @@ RateLimits Simulation<Dim>::evaluate_rates(bool keep_step_state) {
                     kernel_);
 }
 
-// Sampling reads the state only: its own cell index (the store keeps its
-// order), its own kernel-correction and viscosity work space (the solver's
-// stay as the last evaluation left them), and the pressure, which is
-// transient (every evaluation recomputes it before reading it).
+// Sampling reads the state only: its own cell index (over the solver's grid
+// and sort buffers; the store keeps its order), its own kernel-correction
+// and viscosity work space (the solver's stay as the last evaluation left
+// them), and the pressure, which is transient (every evaluation recomputes
+// it before reading it).
 template <int Dim>
 void Simulation<Dim>::index_for_sampling() {
-  if (!sample_cells_) sample_cells_.emplace(lo_of<Dim>(domain_), hi_of<Dim>(domain_), 2 * cfg_.h);
   PositionsView<Dim> X;
   for (int d = 0; d < Dim; ++d) X[d] = P_->x[d];
-  // The solver's sort buffers are free between evaluations (each sort
-  // rewrites them): the index borrows them.
-  sample_cells_->build(X, perm_, cell_scratch_, P_->kind);
+  // The solver's grid and sort buffers are free between steps (each step
+  // sorts before it reads them): the index borrows them.
+  sample_cells_.emplace(cells_, X, perm_, cell_scratch_, P_->kind);
+  cells_match_store_ = false;
   refresh_pressure();
 }
 
@@ -343,6 +344,7 @@ StepInfo Simulation<Dim>::step() {
 // the particles take the mid-step pose (move_bodies), as prescribed walls do.
 template <int Dim>
 void Simulation<Dim>::advance_floating(Real dt) {
+  if (!cells_match_store_) throw std::logic_error("advance_floating: the cell list is not the store's (no sort since sampling)");
   refresh_pressure();
   const auto targets = wall_particles(&floating_mask_);
   const auto f = std::visit(

@@ -125,8 +125,12 @@ class Simulation {
   IntegratorOption integrator_;
   Box domain_;
   CellList<Dim> cells_;
+  // Whether cells_ bins the store as it is ordered now: set by every sort,
+  // cleared by sampling, which bins into the same grid (see IndexCells).
+  bool cells_match_store_ = false;
   void sort_by_cell(bool keep_step_state);
-  // Output sampling's own neighbour index and work space (see boundary_forces).
+  // Output sampling's neighbour index (over cells_' grid and the sort
+  // buffers) and its own work space (see boundary_forces).
   std::optional<IndexCells<Dim>> sample_cells_;
   std::optional<ViscosityOption> sample_visc_;
   std::optional<KernelCorrection<Dim>> sample_kgc_;
