@@ -10,6 +10,7 @@ option(DAMSPH_BUILD_TESTS "Build the tests" ON)
 option(DAMSPH_BUILD_BENCH "Build the benchmarks" ON)
 option(DAMSPH_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(DAMSPH_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+option(DAMSPH_CHECKS "Compile in the DAMSPH_CHECK invariant checks (always on in Debug builds)" OFF)
 
 find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
@@ -59,6 +60,10 @@ target_link_libraries(damsph_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_js
 damsph_set_warnings(damsph_core)
 if(DAMSPH_NATIVE)
   target_compile_options(damsph_core PUBLIC -march=native)
+endif()
+if(DAMSPH_CHECKS OR CMAKE_BUILD_TYPE STREQUAL "Debug")
+  # PUBLIC: the tests see whether the checks are compiled in.
+  target_compile_definitions(damsph_core PUBLIC DAMSPH_CHECKS=1)
 endif()
 if(DAMSPH_SANITIZE)
   # Undefined behaviour stops the program (a failed test), not only a message.

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "damsph/core/check.hpp"
+
 namespace damsph {
 
 void FieldRegistry::add_real(std::string name, std::string unit, std::string desc, bool output, FieldRole role,
@@ -36,7 +38,38 @@ void permute(std::vector<T>& a, std::span<const std::uint32_t> perm, std::vector
   for (std::size_t i = 0; i < n; ++i) scratch[i] = a[perm[i]];
   a.swap(scratch);
 }
+
+// Particles in the store: the length of the first field (they all agree).
+std::size_t stored_count(const std::vector<FieldInfo>& fields) {
+  if (fields.empty()) return 0;
+  return std::visit([](const auto& comps) { return comps.empty() ? std::size_t{0} : comps[0]->size(); },
+                    fields[0].components);
+}
+
+// A reorder with a repeated or out-of-range index would duplicate one
+// particle and drop another without any error.
+void check_permutation(std::span<const std::uint32_t> perm, std::size_t n) {
+  DAMSPH_CHECK(perm.size() <= n, "permutation longer than the store");
+  std::vector<bool> seen(n, false);
+  for (const auto k : perm) {
+    DAMSPH_CHECK(k < n, "permutation index " + std::to_string(k) + " out of range (" + std::to_string(n) + ")");
+    DAMSPH_CHECK(!seen[k], "permutation index " + std::to_string(k) + " repeated");
+    seen[k] = true;
+  }
+}
+
 }  // namespace
+
+void FieldRegistry::check_lengths(std::size_t n) const {
+  for (const auto& f : fields_)
+    std::visit(
+        [&](const auto& comps) {
+          for (const auto* c : comps)
+            DAMSPH_CHECK(c->size() == n, "field '" + f.name + "' has " + std::to_string(c->size()) +
+                                             " entries, the store " + std::to_string(n));
+        },
+        f.components);
+}
 
 std::vector<Real>* FieldRegistry::scratch_for(std::size_t) {
   for (auto& f : fields_)
@@ -49,12 +82,17 @@ void FieldRegistry::apply_permutation(std::span<const std::uint32_t> perm, bool 
                                       std::vector<std::uint32_t>* u32_scratch) {
   std::vector<Real>* scratch = scratch_for(perm.size());
   std::vector<std::uint32_t>& s32 = u32_scratch ? *u32_scratch : scratch_u32_;
+  const std::size_t n_before = checks_enabled ? stored_count(fields_) : 0;
+  if constexpr (checks_enabled) check_permutation(perm, n_before);
   for (auto& f : fields_) {
     const bool carry = f.role == FieldRole::State || (f.role == FieldRole::StepState && keep_step_state);
     if (!carry) continue;
     std::visit(
         [&](auto& comps) {
           for (auto* c : comps) {
+            DAMSPH_CHECK(c->size() == n_before, "field '" + f.name + "' has " + std::to_string(c->size()) +
+                                                    " entries before the reorder, the store " +
+                                                    std::to_string(n_before));
             using T = typename std::remove_pointer_t<std::decay_t<decltype(c)>>::value_type;
             if constexpr (std::is_same_v<T, Real>) permute(*c, perm, *scratch);
             if constexpr (std::is_same_v<T, std::uint32_t>) permute(*c, perm, s32);
@@ -64,6 +102,7 @@ void FieldRegistry::apply_permutation(std::span<const std::uint32_t> perm, bool 
         f.components);
   }
   resize(perm.size());  // fields not carried, and the scratch lender
+  check_lengths(perm.size());
 }
 
 void FieldRegistry::resize(std::size_t n) {

@@ -61,6 +61,9 @@ class FieldRegistry {
   }
   // Resize every registered array (new entries value-initialised).
   void resize(std::size_t n);
+  // DAMSPH_CHECK that every registered array has n entries (nothing when
+  // the checks are compiled out).
+  void check_lengths(std::size_t n) const;
 
  private:
   std::vector<Real>* scratch_for(std::size_t n);

@@ -21,6 +21,7 @@
 #include <span>
 #include <vector>
 
+#include "damsph/core/check.hpp"
 #include "damsph/core/types.hpp"
 
 namespace damsph {
@@ -88,6 +89,24 @@ class CellList {
     for (std::size_t i = 0; i < n; ++i) perm[cell_start_[cell[i]]++] = static_cast<std::uint32_t>(i);
     for (std::size_t c = cell_start_.size() - 1; c > 0; --c) cell_start_[c] = cell_start_[c - 1];
     cell_start_[0] = 0;
+    if constexpr (checks_enabled) check_binning(perm, cell, kind);
+  }
+
+  // What the queries rely on: cell_start monotonic and ending at n, each
+  // particle inside its own cell's range, fluid before boundary.
+  void check_binning(std::span<const std::uint32_t> perm, std::span<const std::uint32_t> cell,
+                     std::span<const std::uint8_t> kind) const {
+    for (std::size_t c = 1; c < cell_start_.size(); ++c)
+      DAMSPH_CHECK(cell_start_[c - 1] <= cell_start_[c], "cell_start decreases at cell " + std::to_string(c));
+    DAMSPH_CHECK(cell_start_.back() == perm.size(), "cell_start does not end at the particle count");
+    const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
+    for (std::size_t k = 0; k < perm.size(); ++k) {
+      const std::uint32_t c = cell[perm[k]];
+      DAMSPH_CHECK(cell_start_[c] <= k && k < cell_start_[c + 1],
+                   "sorted particle " + std::to_string(k) + " lies outside its cell " + std::to_string(c));
+      DAMSPH_CHECK(kind.empty() || (kind[perm[k]] == fluid) == (c < cells_),
+                   "sorted particle " + std::to_string(k) + " is in the other kind's group");
+    }
   }
 
   // Calls f(j, dx, r2) for every particle j != i with |x_i - x_j|^2 < radius^2,

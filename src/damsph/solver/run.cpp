@@ -165,6 +165,7 @@ template <int Dim>
 RunState read_checkpoint(const fs::path& path, Simulation<Dim>& sim) {
   CheckpointReader r(path);
   sim.load_state(r);
+  sim.particles().registry.check_lengths(sim.particles().size());
   RunState st;
   st.schedule = r.pod<OutputSchedule>();
   st.last = r.pod<StepInfo>();

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include "damsph/core/check.hpp"
 #include "damsph/geometry/setup.hpp"
 #include "damsph/solver/memory.hpp"
 
@@ -202,13 +203,16 @@ std::vector<Vec<Dim>> Simulation<Dim>::sampled_wall_forces(std::span<const std::
   if (!sample_visc_) sample_visc_.emplace(viscosity_);
   if (kgc_ && !sample_kgc_) sample_kgc_.emplace();
   const auto& cells = *sample_cells_;
-  return std::visit(
+  const auto order = checks_enabled ? P_->id : std::vector<std::uint32_t>{};  // sampling must not reorder
+  auto f = std::visit(
       [&](const auto& kernel) {
         if (sample_kgc_) sample_kgc_->prepare(*P_, cells, kernel);
         return boundary_forces_with(kernel, *P_, cells, *sample_visc_, eos_, rate_params_,
                                     sample_kgc_ ? &*sample_kgc_ : nullptr, targets);
       },
       kernel_);
+  DAMSPH_CHECK(P_->id == order, "sampling the wall forces reordered the particle store");
+  return f;
 }
 
 template <int Dim>
@@ -277,6 +281,7 @@ std::vector<ProbeSample<Dim>> Simulation<Dim>::probe(const std::vector<Vec<Dim>>
   PositionsView<Dim> X;
   for (int d = 0; d < Dim; ++d) X[d] = P.x[d];
   std::vector<ProbeSample<Dim>> out(points.size());
+  const auto order = checks_enabled ? P.id : std::vector<std::uint32_t>{};  // sampling must not reorder
   std::visit(
       [&](const auto& kernel) {
         for (std::size_t q = 0; q < points.size(); ++q) {
@@ -298,6 +303,7 @@ std::vector<ProbeSample<Dim>> Simulation<Dim>::probe(const std::vector<Vec<Dim>>
         }
       },
       kernel_);
+  DAMSPH_CHECK(P.id == order, "probing reordered the particle store");
   return out;
 }
 
