@@ -128,6 +128,170 @@ int run_exit_code(const damsph::RunSummary& s) {
   }
   return 0;
 }
+// The command line's values and commands, filled by parsing.
+struct Args {
+  std::string case_file, out_dir, suite_name;
+  std::vector<std::string> sets;
+  int threads = 0;
+  bool force = false, quiet = false, quick = false;
+  CLI::App *check = nullptr, *run = nullptr, *resume = nullptr, *geometry = nullptr, *kernels = nullptr,
+           *sweep = nullptr, *validate = nullptr;
+};
+
+void add_commands(CLI::App& app, Args& a) {
+  auto* check = a.check = app.add_subcommand("check", "validate a case file and print the resolved case");
+  check->add_option("CASE", a.case_file, "case file (TOML)")->required();
+  check->add_option("--set", a.sets, "override a key, e.g. --set particles.dx=0.005 (repeatable)");
+
+  auto* run = a.run = app.add_subcommand("run", "run a case into an output folder");
+  run->add_option("CASE", a.case_file, "case file (TOML)")->required();
+  run->add_option("--out", a.out_dir, "output folder")->required();
+  run->add_option("--set", a.sets, "override a key, e.g. --set particles.dx=0.005 (repeatable)");
+  run->add_option("--threads", a.threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
+  run->add_flag("--force", a.force, "replace an existing output folder");
+  run->add_flag("--quiet", a.quiet, "no log lines or progress on the terminal");
+
+  auto* resume = a.resume =
+      app.add_subcommand("resume", "continue a stopped or interrupted run from its last checkpoint");
+  resume->add_option("DIR", a.out_dir, "run folder")->required();
+  resume->add_option("--set", a.sets, "time.end=T extends the run (the only change allowed; repeatable)");
+  resume->add_option("--threads", a.threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
+  resume->add_flag("--quiet", a.quiet, "no log lines or progress on the terminal");
+
+  auto* geometry = a.geometry =
+      app.add_subcommand("geometry", "write the initial particles (VTU) and a preview PNG, without running");
+  geometry->add_option("CASE", a.case_file, "case file (TOML)")->required();
+  geometry->add_option("--out", a.out_dir, "output folder")->required();
+  geometry->add_option("--set", a.sets, "override a key (repeatable)");
+  geometry->add_flag("--force", a.force, "replace an existing output folder");
+
+  auto* study = app.add_subcommand("study", "reproduce a comparison of the reference study");
+  study->require_subcommand(1);
+  auto* kernels = a.kernels =
+      study->add_subcommand("kernels", "the dry-bed dam break with each kernel: profiles and run times");
+  kernels->add_option("CASE", a.case_file, "case file (TOML), e.g. cases/2d/dam_break_1a.toml")->required();
+  kernels->add_option("--out", a.out_dir, "output folder")->required();
+  kernels->add_option("--set", a.sets, "override a key in every run (repeatable)");
+  kernels->add_option("--threads", a.threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
+  kernels->add_flag("--force", a.force, "replace an existing output folder");
+
+  auto* sweep_cmd = a.sweep =
+      app.add_subcommand("sweep", "run every run of a case's [sweep] (resumable) and report the peak forces");
+  sweep_cmd->add_option("CASE", a.case_file, "case file (TOML) with a [sweep] table")->required();
+  sweep_cmd->add_option("--out", a.out_dir, "sweep folder (runs in DIR/runs/<name>/)")->required();
+  sweep_cmd->add_option("--set", a.sets, "override a key in every run (repeatable)");
+  sweep_cmd->add_option("--threads", a.threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
+  sweep_cmd->add_flag("--quick", a.quick, "the coarse subset of [sweep.quick]");
+  sweep_cmd->add_flag("--force", a.force, "run completed runs again");
+
+  auto* validate_cmd = a.validate =
+      app.add_subcommand("validate", "run a validation suite and write its report (DIR/report.html)");
+  validate_cmd->add_option("SUITE", a.suite_name, "2d, 3d, or a suite manifest (TOML)")->required();
+  validate_cmd->add_option("--out", a.out_dir, "output folder (runs in DIR/runs/<name>/)")->required();
+  validate_cmd->add_option("--set", a.sets, "override a key in every run (repeatable)");
+  validate_cmd->add_option("--threads", a.threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
+  validate_cmd->add_flag("--quick", a.quick, "the quick tier: coarse spacings (CI)");
+  validate_cmd->add_flag("--force", a.force, "run completed runs again");
+}
+
+// Edit distance, small words: the plain dynamic programme.
+std::size_t edit_distance(const std::string& word, const std::string& n) {
+  std::vector<std::size_t> row(n.size() + 1);
+  for (std::size_t j = 0; j <= n.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= word.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= n.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (word[i - 1] == n[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[n.size()];
+}
+
+// A first word that is no command: name it as such, with the closest
+// command. True when it said so.
+bool unknown_command(CLI::App& app, int argc, char** argv) {
+  if (argc <= 1 || argv[1][0] == '-') return false;
+  const std::string word = argv[1];
+  std::string names, best;
+  std::size_t best_d = 3;
+  for (const auto* sub : app.get_subcommands({})) {
+    const std::string& n = sub->get_name();
+    if (n == word) return false;
+    names += (names.empty() ? "" : ", ") + n;
+    const std::size_t d = edit_distance(word, n);
+    if (d < best_d) best_d = d, best = n;
+  }
+  std::cerr << "damsph: error: unknown command '" << word << "'"
+            << (best.empty() ? "" : " (did you mean '" + best + "'?)") << "; the commands are " << names
+            << " (damsph --help)\n";
+  return true;
+}
+
+void set_threads([[maybe_unused]] int threads) {
+#ifdef _OPENMP
+  if (threads > 0) omp_set_num_threads(threads);
+#endif
+}
+
+// `damsph check`: the resolved case, the memory estimate, the warnings and
+// (for a sweep) every run's plan.
+int check_case(const damsph::CaseConfig& cfg, const Args& a) {
+  std::cout << damsph::resolved_case_toml(cfg);
+  std::cout << "\n# memory estimate: " << damsph::describe(damsph::estimate_memory(cfg)) << "\n";
+  damsph::require_memory(cfg);
+  for (const auto& w : damsph::case_warnings(cfg)) std::cerr << "damsph: warning: " << w << "\n";
+  if (cfg.sweep_line > 0) {
+    // Every run of the sweep is validated too, and listed.
+    const auto plan = damsph::sweep_plan_listing(a.case_file, a.sets);
+    std::cout << plan;
+  }
+  return 0;
+}
+
+// `damsph geometry`: the particles, then the preview script.
+int geometry(const damsph::CaseConfig& cfg, const Args& a) {
+  const auto n = damsph::write_geometry(cfg, a.out_dir, a.force);
+  std::cerr << fmt::format("damsph: {} particles written to {}/geometry.vtu\n", n, a.out_dir);
+  const std::string cmd = fmt::format("/usr/bin/python3 '{}/plot_geometry.py' '{}'", tools_dir().string(), a.out_dir);
+  if (std::system(cmd.c_str()) != 0) {
+    std::cerr << "damsph: the preview failed (" << cmd << ")\n";
+    return 1;
+  }
+  return 0;
+}
+
+// The chosen command; library errors propagate to main.
+int dispatch(const Args& a) {
+  if (*a.validate) {
+    set_threads(a.threads);
+    return validate(a.suite_name, a.out_dir, a.sets, a.quick, a.force);
+  }
+  if (*a.resume) {
+    set_threads(a.threads);
+    damsph::RunOptions opt;
+    opt.progress = !a.quiet;
+    opt.console_log = !a.quiet;
+    return run_exit_code(damsph::resume_run(a.out_dir, a.sets, opt));
+  }
+  const damsph::CaseConfig cfg = damsph::read_case(a.case_file, a.sets);
+  if (*a.check) return check_case(cfg, a);
+  set_threads(a.threads);
+  if (*a.kernels) return study_kernels(a.case_file, a.out_dir, a.sets, a.force);
+  if (*a.sweep) return sweep(a.case_file, a.out_dir, a.sets, a.quick, a.force);
+  if (*a.run && cfg.sweep_line > 0)
+    throw damsph::CaseError(a.case_file, cfg.sweep_line, "sweep",
+                            fmt::format("this case is a sweep; run it with `damsph sweep {} --out DIR`", a.case_file));
+  if (*a.geometry) return geometry(cfg, a);
+  damsph::RunOptions opt;
+  opt.out = a.out_dir;
+  opt.force = a.force;
+  opt.progress = !a.quiet;
+  opt.console_log = !a.quiet;
+  return run_exit_code(damsph::run_case(cfg, opt));
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -144,97 +308,9 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", fmt::format("{}\ntools: {}\ncases: {}", damsph::version_text(),
                                                 tools_dir().string(), resource_dir("cases").string()));
   app.require_subcommand(1);
-
-  std::string case_file, out_dir;
-  std::vector<std::string> sets;
-  int threads = 0;
-  bool force = false, quiet = false;
-
-  auto* check = app.add_subcommand("check", "validate a case file and print the resolved case");
-  check->add_option("CASE", case_file, "case file (TOML)")->required();
-  check->add_option("--set", sets, "override a key, e.g. --set particles.dx=0.005 (repeatable)");
-
-  auto* run = app.add_subcommand("run", "run a case into an output folder");
-  run->add_option("CASE", case_file, "case file (TOML)")->required();
-  run->add_option("--out", out_dir, "output folder")->required();
-  run->add_option("--set", sets, "override a key, e.g. --set particles.dx=0.005 (repeatable)");
-  run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
-  run->add_flag("--force", force, "replace an existing output folder");
-  run->add_flag("--quiet", quiet, "no log lines or progress on the terminal");
-
-  auto* resume = app.add_subcommand("resume", "continue a stopped or interrupted run from its last checkpoint");
-  resume->add_option("DIR", out_dir, "run folder")->required();
-  resume->add_option("--set", sets, "time.end=T extends the run (the only change allowed; repeatable)");
-  resume->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
-  resume->add_flag("--quiet", quiet, "no log lines or progress on the terminal");
-
-  auto* geometry = app.add_subcommand("geometry", "write the initial particles (VTU) and a preview PNG, without running");
-  geometry->add_option("CASE", case_file, "case file (TOML)")->required();
-  geometry->add_option("--out", out_dir, "output folder")->required();
-  geometry->add_option("--set", sets, "override a key (repeatable)");
-  geometry->add_flag("--force", force, "replace an existing output folder");
-
-  auto* study = app.add_subcommand("study", "reproduce a comparison of the reference study");
-  study->require_subcommand(1);
-  auto* kernels = study->add_subcommand("kernels", "the dry-bed dam break with each kernel: profiles and run times");
-  kernels->add_option("CASE", case_file, "case file (TOML), e.g. cases/2d/dam_break_1a.toml")->required();
-  kernels->add_option("--out", out_dir, "output folder")->required();
-  kernels->add_option("--set", sets, "override a key in every run (repeatable)");
-  kernels->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
-  kernels->add_flag("--force", force, "replace an existing output folder");
-
-  bool quick = false;
-  auto* sweep_cmd = app.add_subcommand("sweep", "run every run of a case's [sweep] (resumable) and report the peak forces");
-  sweep_cmd->add_option("CASE", case_file, "case file (TOML) with a [sweep] table")->required();
-  sweep_cmd->add_option("--out", out_dir, "sweep folder (runs in DIR/runs/<name>/)")->required();
-  sweep_cmd->add_option("--set", sets, "override a key in every run (repeatable)");
-  sweep_cmd->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
-  sweep_cmd->add_flag("--quick", quick, "the coarse subset of [sweep.quick]");
-  sweep_cmd->add_flag("--force", force, "run completed runs again");
-
-  std::string suite_name;
-  auto* validate_cmd = app.add_subcommand("validate", "run a validation suite and write its report (DIR/report.html)");
-  validate_cmd->add_option("SUITE", suite_name, "2d, 3d, or a suite manifest (TOML)")->required();
-  validate_cmd->add_option("--out", out_dir, "output folder (runs in DIR/runs/<name>/)")->required();
-  validate_cmd->add_option("--set", sets, "override a key in every run (repeatable)");
-  validate_cmd->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
-  validate_cmd->add_flag("--quick", quick, "the quick tier: coarse spacings (CI)");
-  validate_cmd->add_flag("--force", force, "run completed runs again");
-
-  // A first word that is no command: name it as such, with the closest command.
-  if (argc > 1 && argv[1][0] != '-') {
-    const std::string word = argv[1];
-    std::string names, best;
-    std::size_t best_d = 3;
-    for (const auto* sub : app.get_subcommands({})) {
-      const std::string& n = sub->get_name();
-      if (n == word) {
-        best.clear();
-        names.clear();
-        break;
-      }
-      names += (names.empty() ? "" : ", ") + n;
-      // Edit distance, small words: the plain dynamic programme.
-      std::vector<std::size_t> row(n.size() + 1);
-      for (std::size_t j = 0; j <= n.size(); ++j) row[j] = j;
-      for (std::size_t i = 1; i <= word.size(); ++i) {
-        std::size_t diag = row[0];
-        row[0] = i;
-        for (std::size_t j = 1; j <= n.size(); ++j) {
-          const std::size_t up = row[j];
-          row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (word[i - 1] == n[j - 1] ? 0 : 1)});
-          diag = up;
-        }
-      }
-      if (row[n.size()] < best_d) best_d = row[n.size()], best = n;
-    }
-    if (!names.empty()) {
-      std::cerr << "damsph: error: unknown command '" << word << "'"
-                << (best.empty() ? "" : " (did you mean '" + best + "'?)") << "; the commands are " << names
-                << " (damsph --help)\n";
-      return 2;
-    }
-  }
+  Args args;
+  add_commands(app, args);
+  if (unknown_command(app, argc, argv)) return 2;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -243,58 +319,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*validate_cmd) {
-#ifdef _OPENMP
-      if (threads > 0) omp_set_num_threads(threads);
-#endif
-      return validate(suite_name, out_dir, sets, quick, force);
-    }
-    if (*resume) {
-#ifdef _OPENMP
-      if (threads > 0) omp_set_num_threads(threads);
-#endif
-      damsph::RunOptions opt;
-      opt.progress = !quiet;
-      opt.console_log = !quiet;
-      return run_exit_code(damsph::resume_run(out_dir, sets, opt));
-    }
-    const damsph::CaseConfig cfg = damsph::read_case(case_file, sets);
-    if (*check) {
-      std::cout << damsph::resolved_case_toml(cfg);
-      std::cout << "\n# memory estimate: " << damsph::describe(damsph::estimate_memory(cfg)) << "\n";
-      damsph::require_memory(cfg);
-      for (const auto& w : damsph::case_warnings(cfg)) std::cerr << "damsph: warning: " << w << "\n";
-      if (cfg.sweep_line > 0) {
-        // Every run of the sweep is validated too, and listed.
-        const auto plan = damsph::sweep_plan_listing(case_file, sets);
-        std::cout << plan;
-      }
-      return 0;
-    }
-#ifdef _OPENMP
-    if (threads > 0) omp_set_num_threads(threads);
-#endif
-    if (*kernels) return study_kernels(case_file, out_dir, sets, force);
-    if (*sweep_cmd) return sweep(case_file, out_dir, sets, quick, force);
-    if (*run && cfg.sweep_line > 0)
-      throw damsph::CaseError(case_file, cfg.sweep_line, "sweep",
-                              fmt::format("this case is a sweep; run it with `damsph sweep {} --out DIR`", case_file));
-    if (*geometry) {
-      const auto n = damsph::write_geometry(cfg, out_dir, force);
-      std::cerr << fmt::format("damsph: {} particles written to {}/geometry.vtu\n", n, out_dir);
-      const std::string cmd = fmt::format("/usr/bin/python3 '{}/plot_geometry.py' '{}'", tools_dir().string(), out_dir);
-      if (std::system(cmd.c_str()) != 0) {
-        std::cerr << "damsph: the preview failed (" << cmd << ")\n";
-        return 1;
-      }
-      return 0;
-    }
-    damsph::RunOptions opt;
-    opt.out = out_dir;
-    opt.force = force;
-    opt.progress = !quiet;
-    opt.console_log = !quiet;
-    return run_exit_code(damsph::run_case(cfg, opt));
+    return dispatch(args);
   } catch (const damsph::CaseError& e) {
     std::cerr << "damsph: error: " << e.what() << "\n";
     return 2;

@@ -228,64 +228,55 @@ class ProgressMeter {
   std::deque<Sample> samples_;
 };
 
+// The run's log (damsph.log, and stderr unless quiet) and its progress
+// lines (damsph.log, and stderr when that is not a terminal).
+struct RunLogs {
+  RunLogs(const RunOptions& opt, bool resuming)
+      : file(std::make_shared<spdlog::sinks::basic_file_sink_mt>((opt.out / "damsph.log").string(), !resuming)),
+        sinks(log_sinks(file, opt)),
+        progress_sinks(progress_sinks_of(sinks, opt)),
+        log("damsph", sinks.begin(), sinks.end()),
+        progress("progress", progress_sinks.begin(), progress_sinks.end()) {
+    log.set_pattern("[%H:%M:%S] [%l] %v");
+    log.flush_on(spdlog::level::info);
+    progress.flush_on(spdlog::level::info);
+  }
+  static std::vector<spdlog::sink_ptr> log_sinks(const spdlog::sink_ptr& file, const RunOptions& opt) {
+    std::vector<spdlog::sink_ptr> s{file};
+    if (opt.console_log) s.push_back(std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
+    return s;
+  }
+  static std::vector<spdlog::sink_ptr> progress_sinks_of(const std::vector<spdlog::sink_ptr>& to_log,
+                                                         const RunOptions& opt) {
+    std::vector<spdlog::sink_ptr> s{to_log.front()};
+    if (opt.progress && opt.console_log && !isatty(fileno(stderr))) s.push_back(to_log.back());
+    return s;
+  }
+  spdlog::sink_ptr file;
+  std::vector<spdlog::sink_ptr> sinks;
+  // (Sinks shared with `log` keep its pattern: a logger's set_pattern would
+  // reformat every logger on them.)
+  std::vector<spdlog::sink_ptr> progress_sinks;
+  spdlog::logger log, progress;
+};
+
+// What one session of a run (the first, or a resumed one) works with.
 template <int Dim>
-RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& resume_from) {
-  const bool resuming = !resume_from.empty();
-  // From here on SIGINT/SIGTERM only set the flag; the loop checks it after
-  // its first step at the latest.
-  const StopSignals signals;
-  // Everything that can fail on bad input (the particles, the memory) comes
-  // before the output folder is touched.
-  const auto wall0 = std::chrono::steady_clock::now();
-  if (!resuming) check_output_folder(opt.out, opt.force, c.file);
-  Simulation<Dim> sim(c);
-  if (!resuming) {
-    prepare_output_folder(opt.out, opt.force, c.file);
-    fs::create_directories(opt.out / "frames");
-  }
+struct Session {
+  const CaseConfig& c;
+  const RunOptions& opt;
+  Simulation<Dim>& sim;
+  RunState& st;
+  RunWriters<Dim>& writers;
+  RunSummary& s;
+  std::chrono::steady_clock::time_point wall0;
+  Real eps;  // time tolerance of the schedule
 
-  auto file_sink = std::make_shared<spdlog::sinks::basic_file_sink_mt>((opt.out / "damsph.log").string(), !resuming);
-  std::vector<spdlog::sink_ptr> sinks{file_sink};
-  if (opt.console_log) sinks.push_back(std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
-  spdlog::logger log("damsph", sinks.begin(), sinks.end());
-  log.set_pattern("[%H:%M:%S] [%l] %v");
-  log.flush_on(spdlog::level::info);
+  double wall() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); }
 
-  if (!resuming) write_file_atomic(opt.out / "case.toml", resolved_case_toml(c));
-  RunState st;
-  if (resuming) {
-    st = read_checkpoint(resume_from, sim);
-    remove_after_checkpoint(opt.out, st);
-  } else {
-    st.schedule = OutputSchedule::of(c);
-    st.e0 = fluid_totals(sim);
-  }
-  RunWriters<Dim> writers(c, opt.out, resuming ? &st.lengths : nullptr, st.frame_times);
-  RunSummary s;
-#ifdef _OPENMP
-  s.threads = omp_get_max_threads();
-#endif
-  s.status = "running";
-  s.fluid_particles = st.e0.fluid;
-  s.boundary_particles = st.e0.boundary;
-  s.simulated_time = sim.time();
-  s.steps = sim.steps();
-  if (resuming) {
-    s.checkpoint = fs::relative(resume_from, opt.out).string();
-    log.info("damsph {} resuming case '{}' from {} (t = {:.6g} s, step {}) to t = {} s, {} threads",
-             damsph_version(), c.name, s.checkpoint, sim.time(), sim.steps(), c.time.end, s.threads);
-  } else {
-    log.info("damsph {} case '{}' ({}D): {} fluid + {} boundary particles, dx = {} m, h = {:.15g} m, c0 = {:.4g} m/s, "
-             "{} threads",
-             damsph_version(), c.name, Dim, st.e0.fluid, st.e0.boundary, c.particles.dx, c.h, c.physics.c0, s.threads);
-    for (const auto& w : case_warnings(c)) log.warn("{}", w);
-  }
-  write_file_atomic(opt.out / "summary.json", summary_json(c, s));
-
-  auto& sch = st.schedule;
-  const Real eps = 1e-12 * c.time.end;
   // Every output due now; `at_end` adds what the last step did not write.
-  auto write_outputs = [&](bool at_end) {
+  void write_outputs(bool at_end) {
+    auto& sch = st.schedule;
     const Real t = sim.time();
     auto due = [&](const Cadence& k) { return at_end ? k.missing_at_end(t) : k.due(t, eps); };
     sch.next_profile = writers.profiles(sim, sch.next_profile);
@@ -309,61 +300,89 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
       writers.frame(sim);
       sch.frames.written(t, eps);
     }
-  };
-  auto session_wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); };
-  auto checkpoint = [&] {
+  }
+
+  void checkpoint() {
     st.lengths = writers.lengths();
     st.frame_times = writers.frame_times();
-    const double w = session_wall();
+    const double w = wall();
     st.wall_before += w;  // the figure saved is the total so far
     const auto path = write_checkpoint(opt.out, c, sim, st);
     st.wall_before -= w;
     s.checkpoint = fs::relative(path, opt.out).string();
-  };
-  if (!resuming) write_outputs(false);
+  }
+};
 
+// The summary a session starts with, and its first log lines.
+template <int Dim>
+RunSummary begin_summary(const CaseConfig& c, const RunOptions& opt, const Simulation<Dim>& sim, const RunState& st,
+                         const fs::path& resume_from, spdlog::logger& log) {
+  RunSummary s;
+#ifdef _OPENMP
+  s.threads = omp_get_max_threads();
+#endif
+  s.status = "running";
+  s.fluid_particles = st.e0.fluid;
+  s.boundary_particles = st.e0.boundary;
+  s.simulated_time = sim.time();
+  s.steps = sim.steps();
+  if (!resume_from.empty()) {
+    s.checkpoint = fs::relative(resume_from, opt.out).string();
+    log.info("damsph {} resuming case '{}' from {} (t = {:.6g} s, step {}) to t = {} s, {} threads",
+             damsph_version(), c.name, s.checkpoint, sim.time(), sim.steps(), c.time.end, s.threads);
+  } else {
+    log.info("damsph {} case '{}' ({}D): {} fluid + {} boundary particles, dx = {} m, h = {:.15g} m, c0 = {:.4g} m/s, "
+             "{} threads",
+             damsph_version(), c.name, Dim, st.e0.fluid, st.e0.boundary, c.particles.dx, c.h, c.physics.c0, s.threads);
+    for (const auto& w : case_warnings(c)) log.warn("{}", w);
+  }
+  return s;
+}
+
+// Steps to the end time (or the step cap, a signal, an instability),
+// writing the outputs and checkpoints as they fall due, the heartbeat and
+// the progress lines. Returns the instability, if one stopped it.
+template <int Dim>
+std::optional<Instability> step_to_end(Session<Dim>& r, spdlog::logger& progress_log) {
+  const auto& c = r.c;
+  const auto& opt = r.opt;
+  auto& sim = r.sim;
+  auto& sch = r.st.schedule;
   const bool tty = opt.progress && isatty(fileno(stderr));
   auto last_progress = std::chrono::steady_clock::now();
   auto last_heartbeat = last_progress, last_checkpoint = last_progress, last_logged = last_progress,
        last_report = last_progress;
-  // Progress lines go to the log file, and to stderr when that is not a terminal.
-  std::vector<spdlog::sink_ptr> progress_sinks{file_sink};
-  if (opt.progress && opt.console_log && !isatty(fileno(stderr))) progress_sinks.push_back(sinks.back());
-  // (Sinks shared with `log` keep its pattern: a logger's set_pattern would
-  // reformat every logger on them.)
-  spdlog::logger progress_log("progress", progress_sinks.begin(), progress_sinks.end());
-  progress_log.flush_on(spdlog::level::info);
   ProgressMeter progress(c.time.end, sim.time(), sim.steps());
   std::optional<Instability> bad;
-  while (sim.time() < c.time.end - eps && (c.time.max_steps == 0 || sim.steps() < c.time.max_steps)) {
-    st.last = sim.step();
+  while (sim.time() < c.time.end - r.eps && (c.time.max_steps == 0 || sim.steps() < c.time.max_steps)) {
+    r.st.last = sim.step();
     if ((bad = sim.check_health())) break;
-    write_outputs(false);
+    r.write_outputs(false);
     const auto now = std::chrono::steady_clock::now();
     if (stop_signal.load() != 0) break;
     const bool wall_due =
         c.output.checkpoint_wall > 0 && std::chrono::duration<double>(now - last_checkpoint).count() >= c.output.checkpoint_wall;
-    if (sch.checkpoints.due(sim.time(), eps) || wall_due) {
-      if (sim.time() < c.time.end - eps) checkpoint();  // the end writes its own
-      sch.checkpoints.written(sim.time(), eps);
+    if (sch.checkpoints.due(sim.time(), r.eps) || wall_due) {
+      if (sim.time() < c.time.end - r.eps) r.checkpoint();  // the end writes its own
+      sch.checkpoints.written(sim.time(), r.eps);
       last_checkpoint = now;
     }
     // A live run says so at least every 10 s: status "running" with a
     // stale heartbeat is a run that died.
     if (now - last_heartbeat > std::chrono::seconds(10)) {
       last_heartbeat = now;
-      s.simulated_time = sim.time();
-      s.steps = sim.steps();
-      s.force_evaluations = sim.force_evaluations();
-      s.wall_seconds = st.wall_before + session_wall();
-      write_file_atomic(opt.out / "summary.json", summary_json(c, s));
+      r.s.simulated_time = sim.time();
+      r.s.steps = sim.steps();
+      r.s.force_evaluations = sim.force_evaluations();
+      r.s.wall_seconds = r.st.wall_before + r.wall();
+      write_file_atomic(opt.out / "summary.json", summary_json(c, r.s));
     }
     // Progress: live on a terminal, and a line every 30 s in damsph.log
     // (and on stderr when it is not a terminal).
     const bool live = tty && now - last_progress > std::chrono::seconds(1);
     const bool logged = now - last_logged > std::chrono::seconds(30);
     if (live || logged) {
-      const auto line = progress.line(sim, st.last, writers.frame_times().size(), session_wall());
+      const auto line = progress.line(sim, r.st.last, r.writers.frame_times().size(), r.wall());
       if (live) {
         last_progress = now;
         std::fprintf(stderr, "\r  %s   ", line.c_str());
@@ -376,26 +395,36 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
     }
     if (opt.report && std::chrono::duration<double>(now - last_report).count() >= opt.report_every) {
       last_report = now;
-      opt.report({sim.time(), c.time.end, sim.steps(), session_wall()});
+      opt.report({sim.time(), c.time.end, sim.steps(), r.wall()});
     }
   }
   if (tty) std::fprintf(stderr, "\n");
+  return bad;
+}
 
+// The session's end: the last outputs and checkpoint, the status and its
+// reason, the final summary.json.
+template <int Dim>
+void finish_run(Session<Dim>& r, const std::optional<Instability>& bad, spdlog::logger& log) {
+  const auto& c = r.c;
+  auto& sim = r.sim;
+  auto& s = r.s;
   const int sig = stop_signal.load();
-  const bool reached_end = !bad && sim.time() >= c.time.end - eps;
-  if (reached_end) write_outputs(true);
+  const bool reached_end = !bad && sim.time() >= c.time.end - r.eps;
+  if (reached_end) r.write_outputs(true);
   s.steps = sim.steps();
   s.force_evaluations = sim.force_evaluations();
   s.simulated_time = sim.time();
   const auto e1 = fluid_totals(sim);
-  s.relative_mass_change = st.e0.mass > 0 ? (e1.mass - st.e0.mass) / st.e0.mass : 0;
+  const auto& e0 = r.st.e0;
+  s.relative_mass_change = e0.mass > 0 ? (e1.mass - e0.mass) / e0.mass : 0;
   s.bytes_per_particle = sim.bytes_per_particle();
   s.outflow = sim.outflow_count();
   s.leaked = sim.leaked_count();
   // A finished, stopped or interrupted run ends with a checkpoint: it can be
   // resumed, or extended with `damsph resume DIR --set time.end=T`.
-  if (!bad) checkpoint();
-  s.wall_seconds = st.wall_before + session_wall();
+  if (!bad) r.checkpoint();
+  s.wall_seconds = r.st.wall_before + r.wall();
   if (bad) {
     s.status = "unstable";
     s.reason = fmt::format("at t = {:.6g} s, step {}, particle {}: {}", bad->time, bad->step, bad->particle_id,
@@ -405,20 +434,56 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
     s.status = "completed";
     log.info("completed {} steps to t = {:.6g} s in {:.2f} s wall ({:.3g} particle-steps/s); outflow {}, leaked {}",
              s.steps, s.simulated_time, s.wall_seconds,
-             s.wall_seconds > 0 ? static_cast<double>(s.steps) * static_cast<double>(st.e0.fluid + st.e0.boundary) / s.wall_seconds : 0.0,
+             s.wall_seconds > 0 ? static_cast<double>(s.steps) * static_cast<double>(e0.fluid + e0.boundary) / s.wall_seconds : 0.0,
              sim.outflow_count(), sim.leaked_count());
   } else if (sig != 0) {
     s.status = "interrupted";
     s.signal = sig;
     s.reason = fmt::format("signal {} at t = {:.6g} s, step {}; resume with `damsph resume {}`", sig, s.simulated_time,
-                           s.steps, opt.out.string());
+                           s.steps, r.opt.out.string());
     log.warn("interrupted: {}", s.reason);
   } else {
     s.status = "stopped";
     s.reason = fmt::format("time.max_steps = {} reached at t = {:.6g} s", c.time.max_steps, s.simulated_time);
     log.info("stopped: {}; checkpoint {}", s.reason, s.checkpoint);
   }
+  write_file_atomic(r.opt.out / "summary.json", summary_json(c, s));
+}
+
+template <int Dim>
+RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& resume_from) {
+  const bool resuming = !resume_from.empty();
+  // From here on SIGINT/SIGTERM only set the flag; the loop checks it after
+  // its first step at the latest.
+  const StopSignals signals;
+  // Everything that can fail on bad input (the particles, the memory) comes
+  // before the output folder is touched.
+  const auto wall0 = std::chrono::steady_clock::now();
+  if (!resuming) check_output_folder(opt.out, opt.force, c.file);
+  Simulation<Dim> sim(c);
+  if (!resuming) {
+    prepare_output_folder(opt.out, opt.force, c.file);
+    fs::create_directories(opt.out / "frames");
+  }
+  RunLogs logs(opt, resuming);
+
+  if (!resuming) write_file_atomic(opt.out / "case.toml", resolved_case_toml(c));
+  RunState st;
+  if (resuming) {
+    st = read_checkpoint(resume_from, sim);
+    remove_after_checkpoint(opt.out, st);
+  } else {
+    st.schedule = OutputSchedule::of(c);
+    st.e0 = fluid_totals(sim);
+  }
+  RunWriters<Dim> writers(c, opt.out, resuming ? &st.lengths : nullptr, st.frame_times);
+  RunSummary s = begin_summary(c, opt, sim, st, resume_from, logs.log);
   write_file_atomic(opt.out / "summary.json", summary_json(c, s));
+
+  Session<Dim> session{c, opt, sim, st, writers, s, wall0, 1e-12 * c.time.end};
+  if (!resuming) session.write_outputs(false);
+  const auto bad = step_to_end(session, logs.progress);
+  finish_run(session, bad, logs.log);
   return s;
 }
 

@@ -415,35 +415,38 @@ void Simulation<Dim>::apply_density_filter() {
   std::visit([&](const auto& kernel) { filter_density<Dim>(*P_, cells_, kernel, kind, P_->p); }, kernel_);
 }
 
+namespace {
+// A floating body has no contact with the walls: stop when its centre
+// leaves the tank (it would pass through them) or its state is not finite.
 template <int Dim>
-std::optional<Instability> Simulation<Dim>::check_health() {
-  auto& P = *P_;
-  const std::size_t n = P.size();
-  const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
-  const Real rho_lo = cfg_.health.rho_min_ratio * cfg_.physics.rho0;
-  const Real rho_hi = cfg_.health.rho_max_ratio * cfg_.physics.rho0;
-
-  // A floating body has no contact with the walls: stop when its centre
-  // leaves the tank (it would pass through them) or its state is not finite.
-  for (const auto& B : floating_) {
+std::optional<Instability> floating_health(const std::vector<FloatingBody<Dim>>& bodies, const CaseConfig& cfg,
+                                           Real time, long step) {
+  for (const auto& B : bodies) {
     bool ok = true;
     for (int d = 0; d < Dim; ++d) {
       const auto k = static_cast<std::size_t>(d);
-      ok = ok && std::isfinite(B.com[d]) && std::isfinite(B.vel[d]) && B.com[d] > cfg_.tank.interior.lo[k] &&
-           B.com[d] < cfg_.tank.interior.hi[k];
+      ok = ok && std::isfinite(B.com[d]) && std::isfinite(B.vel[d]) && B.com[d] > cfg.tank.interior.lo[k] &&
+           B.com[d] < cfg.tank.interior.hi[k];
     }
     if (!ok) {
       std::string at;
       for (int d = 0; d < Dim; ++d) at += fmt::format("{}{:.4g}", d ? ", " : "", B.com[d]);
-      return Instability{time_, steps_, 0,
+      return Instability{time, step, 0,
                          fmt::format("floating obstacle '{}' left the tank or lost a finite state: centre of mass at "
                                      "({}) m (there is no solid-solid contact)",
-                                     cfg_.obstacles[B.obstacle].name, at)};
+                                     cfg.obstacles[B.obstacle].name, at)};
     }
   }
+  return std::nullopt;
+}
 
-  // First failing particle in index order (deterministic).
-  for (std::size_t i = 0; i < n; ++i) {
+// The first particle, in index order (deterministic), whose state is not
+// finite or whose density is outside the case's bounds.
+template <int Dim>
+std::optional<Instability> particle_health(const Particles<Dim>& P, const CaseConfig& cfg, Real time, long step) {
+  const Real rho_lo = cfg.health.rho_min_ratio * cfg.physics.rho0;
+  const Real rho_hi = cfg.health.rho_max_ratio * cfg.physics.rho0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
     bool finite = std::isfinite(P.rho[i]);
     for (int d = 0; d < Dim; ++d) finite = finite && std::isfinite(P.x[d][i]) && std::isfinite(P.v[d][i]);
     const auto where = [&] {
@@ -452,14 +455,24 @@ std::optional<Instability> Simulation<Dim>::check_health() {
       return s + ") m";
     };
     if (!finite)
-      return Instability{time_, steps_, P.id[i],
-                         fmt::format("non-finite position, velocity or density at {}", where())};
+      return Instability{time, step, P.id[i], fmt::format("non-finite position, velocity or density at {}", where())};
     if (P.rho[i] < rho_lo || P.rho[i] > rho_hi)
-      return Instability{time_, steps_, P.id[i],
+      return Instability{time, step, P.id[i],
                          fmt::format("density {:.6g} kg/m^3 outside [{:.6g}, {:.6g}] at {} "
                                      "(time step too large or speed of sound too low)",
                                      P.rho[i], rho_lo, rho_hi, where())};
   }
+  return std::nullopt;
+}
+}  // namespace
+
+template <int Dim>
+std::optional<Instability> Simulation<Dim>::check_health() {
+  auto& P = *P_;
+  const std::size_t n = P.size();
+  const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
+  if (auto bad = floating_health(floating_, cfg_, time_, steps_)) return bad;
+  if (auto bad = particle_health(P, cfg_, time_, steps_)) return bad;
 
   // Remove particles that left the domain: through an open side that is
   // outflow; through a closed wall it is a leak, a sign of instability.

@@ -116,6 +116,143 @@ std::string value_name(const SweepAxis& a, const SweepValue& v) { return name_sa
 
 Json json_value(const SweepValue& v) { return v.number ? json_number(*v.number) : Json(v.name); }
 
+// One axis: KEY = [values], or KEY = {values = [...], label, unit, scale}.
+SweepAxis read_axis(const std::string& F, const std::string& key, const toml::node& n, int line) {
+  const std::string where = "sweep." + key;
+  SweepAxis a;
+  a.key = key;
+  a.line = line;
+  a.label = last_component(key);
+  if (auto t = n.as_table()) {
+    allow_only(F, *t, where, schema_keys("sweep.KEY"));
+    const toml::node* vn = t->get("values");
+    if (!vn) throw CaseError(F, line, where + ".values", "required key is missing");
+    a.values = value_list(F, line_of(*vn), where + ".values", *vn);
+    a.label = read_string(F, *t, where, "label", a.label);
+    a.unit = read_string(F, *t, where, "unit", "");
+    if (const toml::node* sc = t->get("scale")) {
+      const auto d = sc->value<double>();
+      if (!d || !(*d > 0) || !std::isfinite(*d))
+        throw CaseError(F, line_of(*sc), where + ".scale", "expected a positive number");
+      a.scale = *d;
+      for (const auto& v : a.values)
+        if (!v.number) throw CaseError(F, line_of(*vn), where + ".values", "a scaled axis needs numbers");
+    }
+    if (a.label.empty()) throw CaseError(F, line, where + ".label", "must not be empty");
+  } else {
+    a.values = value_list(F, line, where, n);
+  }
+  return a;
+}
+
+// Every key of [sweep] that is no section of its own is an axis.
+void read_axes(const std::string& F, const toml::table& st, SweepSpec& spec) {
+  for (const auto& [kp, np] : in_file_order(st)) {
+    const std::string key(kp->str());
+    if (schema_section("sweep")->allows(key)) continue;  // reference, quick, report: read apart
+    spec.axes.push_back(read_axis(F, key, *np, line_of(*kp)));
+  }
+  if (spec.axes.empty())
+    throw CaseError(F, spec.line, "sweep", "no axis: add KEY = [values], e.g. \"obstacle[0].array.angle\" = [0, 45, 90]");
+  for (std::size_t i = 0; i < spec.axes.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (spec.axes[i].label == spec.axes[j].label)
+        throw CaseError(F, spec.axes[i].line, "sweep." + spec.axes[i].key,
+                        fmt::format("two axes are named '{}'; give one a label", spec.axes[i].label));
+}
+
+int axis_index(const SweepSpec& spec, const std::string& key) {
+  for (std::size_t i = 0; i < spec.axes.size(); ++i)
+    if (spec.axes[i].key == key) return static_cast<int>(i);
+  return -1;
+}
+
+// [sweep.reference]: overrides of the reference run, and the axes it spans.
+void read_reference(const std::string& F, const toml::node& rn, SweepSpec& spec) {
+  auto t = rn.as_table();
+  if (!t) throw CaseError(F, line_of(rn), "sweep.reference", "expected a table of KEY = value overrides");
+  spec.has_reference = true;
+  for (const auto& [kp, np] : in_file_order(*t)) {
+    const std::string key(kp->str());
+    if (key == "across") {
+      auto a = np->as_array();
+      if (!a) throw CaseError(F, line_of(*kp), "sweep.reference.across", "expected a list of axis keys");
+      for (const auto& e : *a) {
+        auto s = e.as_string();
+        if (!s || axis_index(spec, s->get()) < 0)
+          throw CaseError(F, line_of(*kp), "sweep.reference.across", "every entry is the key of a sweep axis");
+        spec.reference_across.push_back(s->get());
+      }
+      continue;
+    }
+    if (axis_index(spec, key) >= 0)
+      throw CaseError(F, line_of(*kp), "sweep.reference." + key, "an axis of the sweep; list it in `across` instead");
+    spec.reference_sets.push_back(key + "=" + toml_text(*np));
+    spec.reference_lines.push_back(line_of(*kp));
+  }
+}
+
+// [sweep.quick]: fewer values of some axes, and overrides of every run.
+void read_quick(const std::string& F, const toml::node& qn, SweepSpec& spec) {
+  auto t = qn.as_table();
+  if (!t) throw CaseError(F, line_of(qn), "sweep.quick", "expected a table");
+  spec.quick_line = line_of(qn);
+  for (const auto& [kp, np] : in_file_order(*t)) {
+    const std::string key(kp->str());
+    if (axis_index(spec, key) >= 0) {
+      spec.quick_values.emplace_back(key, value_list(F, line_of(*kp), "sweep.quick." + key, *np));
+      const auto& a = spec.axes[static_cast<std::size_t>(axis_index(spec, key))];
+      for (const auto& v : spec.quick_values.back().second)
+        if (a.scale != 1 && !v.number)
+          throw CaseError(F, line_of(*kp), "sweep.quick." + key, "a scaled axis needs numbers");
+    } else {
+      spec.quick_sets.push_back(key + "=" + toml_text(*np));
+      spec.quick_lines.push_back(line_of(*kp));
+    }
+  }
+}
+
+// [sweep.report] (optional): the table's axes, the force, the smoothing and
+// a study to compare with. Without it, rows and columns are the first axes.
+void read_report(const std::string& F, const toml::node* pn, SweepSpec& spec) {
+  auto& rep = spec.report;
+  rep.rows = spec.axes[0].key;
+  rep.columns = spec.axes.size() > 1 ? spec.axes[1].key : "";
+  if (!pn) return;
+  auto t = pn->as_table();
+  if (!t) throw CaseError(F, line_of(*pn), "sweep.report", "expected a table");
+  allow_only(F, *t, "sweep.report", schema_keys("sweep.report"));
+  rep.rows = read_string(F, *t, "sweep.report", "rows", rep.rows);
+  rep.columns = read_string(F, *t, "sweep.report", "columns", rep.columns);
+  for (const auto* k : {"rows", "columns"}) {
+    const std::string& v = std::string(k) == "rows" ? rep.rows : rep.columns;
+    if (t->contains(k) && axis_index(spec, v) < 0)
+      throw CaseError(F, line_of(*t->get(k)), std::string("sweep.report.") + k, "expected the key of a sweep axis");
+  }
+  rep.force = read_string(F, *t, "sweep.report", "force", rep.force);
+  if (rep.force != "Fx" && rep.force != "magnitude")
+    throw CaseError(F, line_of(*t->get("force")), "sweep.report.force",
+                    fmt::format("unknown choice \"{}\"; expected one of \"Fx\", \"magnitude\"", rep.force));
+  if (const toml::node* sm = t->get("smooth")) {
+    const auto d = sm->value<double>();
+    if (!d || !(*d >= 0) || !(*d <= 10))
+      throw CaseError(F, line_of(*sm), "sweep.report.smooth", "expected a window in seconds, 0 to 10");
+    rep.smooth = *d;
+  }
+  if (t->contains("study")) {
+    const fs::path p =
+        fs::absolute(fs::path(F).parent_path() / read_string(F, *t, "sweep.report", "study", "")).lexically_normal();
+    if (!fs::exists(p))
+      throw CaseError(F, line_of(*t->get("study")), "sweep.report.study",
+                      fmt::format("no such file '{}' (paths are relative to the case file)", p.string()));
+    rep.study = p.string();
+    rep.study_rows = read_string(F, *t, "sweep.report", "study_rows", "");
+    rep.study_columns = read_string(F, *t, "sweep.report", "study_columns", "");
+    if (rep.study_rows.empty())
+      throw CaseError(F, line_of(*t->get("study")), "sweep.report.study_rows", "required with study");
+  }
+}
+
 }  // namespace
 
 std::optional<SweepSpec> read_sweep(const std::string& case_file) {
@@ -127,132 +264,10 @@ std::optional<SweepSpec> read_sweep(const std::string& case_file) {
   SweepSpec spec;
   spec.file = case_file;
   spec.line = line_of(*sn);
-  const std::string& F = case_file;
-
-  for (const auto& [kp, np] : in_file_order(*st)) {
-    const std::string key(kp->str());
-    const toml::node& n = *np;
-    const int line = line_of(*kp);
-    const std::string where = "sweep." + key;
-    if (schema_section("sweep")->allows(key)) continue;  // reference, quick, report: read below
-    SweepAxis a;
-    a.key = key;
-    a.line = line;
-    a.label = last_component(key);
-    if (auto t = n.as_table()) {
-      allow_only(F, *t, where, schema_keys("sweep.KEY"));
-      const toml::node* vn = t->get("values");
-      if (!vn) throw CaseError(F, line, where + ".values", "required key is missing");
-      a.values = value_list(F, line_of(*vn), where + ".values", *vn);
-      a.label = read_string(F, *t, where, "label", a.label);
-      a.unit = read_string(F, *t, where, "unit", "");
-      if (const toml::node* sc = t->get("scale")) {
-        const auto d = sc->value<double>();
-        if (!d || !(*d > 0) || !std::isfinite(*d))
-          throw CaseError(F, line_of(*sc), where + ".scale", "expected a positive number");
-        a.scale = *d;
-        for (const auto& v : a.values)
-          if (!v.number) throw CaseError(F, line_of(*vn), where + ".values", "a scaled axis needs numbers");
-      }
-      if (a.label.empty()) throw CaseError(F, line, where + ".label", "must not be empty");
-    } else {
-      a.values = value_list(F, line, where, n);
-    }
-    spec.axes.push_back(std::move(a));
-  }
-  if (spec.axes.empty())
-    throw CaseError(F, spec.line, "sweep", "no axis: add KEY = [values], e.g. \"obstacle[0].array.angle\" = [0, 45, 90]");
-  for (std::size_t i = 0; i < spec.axes.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j)
-      if (spec.axes[i].label == spec.axes[j].label)
-        throw CaseError(F, spec.axes[i].line, "sweep." + spec.axes[i].key,
-                        fmt::format("two axes are named '{}'; give one a label", spec.axes[i].label));
-  auto axis_index = [&](const std::string& key) -> int {
-    for (std::size_t i = 0; i < spec.axes.size(); ++i)
-      if (spec.axes[i].key == key) return static_cast<int>(i);
-    return -1;
-  };
-
-  if (const toml::node* rn = st->get("reference")) {
-    auto t = rn->as_table();
-    if (!t) throw CaseError(F, line_of(*rn), "sweep.reference", "expected a table of KEY = value overrides");
-    spec.has_reference = true;
-    for (const auto& [kp, np] : in_file_order(*t)) {
-      const std::string key(kp->str());
-      if (key == "across") {
-        auto a = np->as_array();
-        if (!a) throw CaseError(F, line_of(*kp), "sweep.reference.across", "expected a list of axis keys");
-        for (const auto& e : *a) {
-          auto s = e.as_string();
-          if (!s || axis_index(s->get()) < 0)
-            throw CaseError(F, line_of(*kp), "sweep.reference.across", "every entry is the key of a sweep axis");
-          spec.reference_across.push_back(s->get());
-        }
-        continue;
-      }
-      if (axis_index(key) >= 0)
-        throw CaseError(F, line_of(*kp), "sweep.reference." + key, "an axis of the sweep; list it in `across` instead");
-      spec.reference_sets.push_back(key + "=" + toml_text(*np));
-      spec.reference_lines.push_back(line_of(*kp));
-    }
-  }
-
-  if (const toml::node* qn = st->get("quick")) {
-    auto t = qn->as_table();
-    if (!t) throw CaseError(F, line_of(*qn), "sweep.quick", "expected a table");
-    spec.quick_line = line_of(*qn);
-    for (const auto& [kp, np] : in_file_order(*t)) {
-      const std::string key(kp->str());
-      if (axis_index(key) >= 0) {
-        spec.quick_values.emplace_back(key, value_list(F, line_of(*kp), "sweep.quick." + key, *np));
-        const auto& a = spec.axes[static_cast<std::size_t>(axis_index(key))];
-        for (const auto& v : spec.quick_values.back().second)
-          if (a.scale != 1 && !v.number)
-            throw CaseError(F, line_of(*kp), "sweep.quick." + key, "a scaled axis needs numbers");
-      } else {
-        spec.quick_sets.push_back(key + "=" + toml_text(*np));
-        spec.quick_lines.push_back(line_of(*kp));
-      }
-    }
-  }
-
-  auto& rep = spec.report;
-  rep.rows = spec.axes[0].key;
-  rep.columns = spec.axes.size() > 1 ? spec.axes[1].key : "";
-  if (const toml::node* pn = st->get("report")) {
-    auto t = pn->as_table();
-    if (!t) throw CaseError(F, line_of(*pn), "sweep.report", "expected a table");
-    allow_only(F, *t, "sweep.report", schema_keys("sweep.report"));
-    rep.rows = read_string(F, *t, "sweep.report", "rows", rep.rows);
-    rep.columns = read_string(F, *t, "sweep.report", "columns", rep.columns);
-    for (const auto* k : {"rows", "columns"}) {
-      const std::string& v = std::string(k) == "rows" ? rep.rows : rep.columns;
-      if (t->contains(k) && axis_index(v) < 0)
-        throw CaseError(F, line_of(*t->get(k)), std::string("sweep.report.") + k, "expected the key of a sweep axis");
-    }
-    rep.force = read_string(F, *t, "sweep.report", "force", rep.force);
-    if (rep.force != "Fx" && rep.force != "magnitude")
-      throw CaseError(F, line_of(*t->get("force")), "sweep.report.force",
-                      fmt::format("unknown choice \"{}\"; expected one of \"Fx\", \"magnitude\"", rep.force));
-    if (const toml::node* sm = t->get("smooth")) {
-      const auto d = sm->value<double>();
-      if (!d || !(*d >= 0) || !(*d <= 10))
-        throw CaseError(F, line_of(*sm), "sweep.report.smooth", "expected a window in seconds, 0 to 10");
-      rep.smooth = *d;
-    }
-    if (t->contains("study")) {
-      const fs::path p = fs::absolute(fs::path(case_file).parent_path() / read_string(F, *t, "sweep.report", "study", ""))
-                             .lexically_normal();
-      if (!fs::exists(p))
-        throw CaseError(F, line_of(*t->get("study")), "sweep.report.study",
-                        fmt::format("no such file '{}' (paths are relative to the case file)", p.string()));
-      rep.study = p.string();
-      rep.study_rows = read_string(F, *t, "sweep.report", "study_rows", "");
-      rep.study_columns = read_string(F, *t, "sweep.report", "study_columns", "");
-      if (rep.study_rows.empty())
-        throw CaseError(F, line_of(*t->get("study")), "sweep.report.study_rows", "required with study");
-    }
-  }
+  read_axes(case_file, *st, spec);
+  if (const toml::node* rn = st->get("reference")) read_reference(case_file, *rn, spec);
+  if (const toml::node* qn = st->get("quick")) read_quick(case_file, *qn, spec);
+  read_report(case_file, st->get("report"), spec);
   return spec;
 }
 
