@@ -4,7 +4,7 @@
 
 #include "damsph/geometry/setup.hpp"
 #include "damsph/kernels/kernels.hpp"
-#include "damsph/physics/boundary.hpp"
+#include "damsph/physics/boundary/mdbc.hpp"
 #include "damsph/physics/eos.hpp"
 #include "test_util.hpp"
 

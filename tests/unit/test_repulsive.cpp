@@ -1,4 +1,4 @@
-// Repulsive boundary particles (physics/repulsive.hpp): the force law of one
+// Repulsive boundary particles (physics/boundary/repulsive.hpp): the force law of one
 // surface particle against distance (zero from the cut-off on, growing
 // toward the wall as (1 - q) / sqrt(q)), and the partition of unity of the
 // surface particles built by build_particles: a fluid particle moving along
@@ -11,7 +11,7 @@
 #include <cmath>
 
 #include "damsph/geometry/setup.hpp"
-#include "damsph/physics/repulsive.hpp"
+#include "damsph/physics/boundary/repulsive.hpp"
 #include "damsph/solver/simulation.hpp"
 #include "test_util.hpp"
 

@@ -115,7 +115,7 @@ struct BoundaryConfig {
   BoundaryKind model = BoundaryKind::Dynamic;
   int layers = 2;            // dynamic, mdbc: wall layers (default 2 dynamic, 3 mdbc)
   WallLayout layout = WallLayout::Staggered;  // default staggered (dynamic), cartesian (mdbc)
-  // repulsive: surface particles and the force law (physics/repulsive.hpp).
+  // repulsive: surface particles and the force law (physics/boundary/repulsive.hpp).
   Real spacing_ratio = 0.5;       // surface particle spacing / dx
   Real cutoff_ratio = 1.5;        // y_c / dx
   Real strength = 2e-4;           // eps0: base strength eps0 c0^2 / h, -

@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "damsph/physics/eos.hpp"
-#include "damsph/physics/repulsive.hpp"
+#include "damsph/physics/boundary/walls.hpp"
 
 namespace damsph {
 
@@ -364,7 +364,9 @@ void build_particles(const CaseConfig& c, Particles<Dim>& P) {
                     fmt::format("no fluid particle fits: every water block and the wet bed are thinner than dx = {} m",
                                 dx));
   }
-  const bool repulsive = c.boundary.model == BoundaryKind::Repulsive;
+  // The wall model says which samples it takes and keeps what it needs.
+  const WallModel model = WallModel::from_case<Dim>(c);
+  const bool repulsive = model.surface_particles();
   const Real db = c.boundary.spacing_ratio * dx;
   std::vector<Vec<Dim>> walls, normals;
   std::vector<Real> windows;
@@ -412,8 +414,7 @@ void build_particles(const CaseConfig& c, Particles<Dim>& P) {
   }
 
   const std::size_t n = fluid.size() + walls.size();
-  if (c.boundary.model == BoundaryKind::Mdbc) P.enable_ghosts();
-  if (repulsive) P.enable_wall_normals();
+  model.enable_fields(P);
   bool moving = false;
   for (const auto& o : c.obstacles) moving = moving || !o.motion.empty() || o.floating;
   if (moving) P.enable_motion();
@@ -431,28 +432,27 @@ void build_particles(const CaseConfig& c, Particles<Dim>& P) {
     P.body[i] = is_fluid ? 0 : wall_body[i - fluid.size()];
     P.id[i] = static_cast<std::uint32_t>(i);
     const Real surface = surface_height<Dim>(c, x);
-    // Repulsive surface particles keep rho0: they carry no pressure.
-    P.rho[i] = std::isfinite(surface) && !(repulsive && !is_fluid)
-                   ? eos.hydrostatic_density(surface - x[vz], c.physics.gravity)
-                   : c.physics.rho0;
+    const Real rho = std::isfinite(surface) ? eos.hydrostatic_density(surface - x[vz], c.physics.gravity)
+                                            : c.physics.rho0;
+    P.rho[i] = is_fluid ? rho : model.wall_density(rho, c.physics.rho0);
     P.p[i] = eos.pressure(P.rho[i]);
     if (P.has_motion()) {
       // Particles are built at zero displacement: the reference is where
       // they are now; the motion table's first row places them.
       for (int d = 0; d < Dim; ++d) P.x_ref[d][i] = x[d];
     }
-    if (P.has_wall_normals() && !is_fluid) {
+    if (is_fluid) continue;
+    WallSample<Dim> sample;
+    if (repulsive) {
       const std::size_t w = i - fluid.size();
-      for (int d = 0; d < Dim; ++d) P.wall_normal[d][i] = normals[w][d];
-      P.wall_spacing[i] = windows[w];
-      P.wall_weight[i] = weight[w];
-      if (P.has_motion())
-        for (int d = 0; d < Dim; ++d) P.n_ref[d][i] = normals[w][d];
+      sample.normal = normals[w];
+      sample.window = windows[w];
+      sample.weight = weight[w];
     }
-    if (P.has_ghosts()) {
-      Vec<Dim> g{};
-      if (!is_fluid && P.body[i] == 1) g = ghost_offset<Dim>(c.tank, x);
-      if (!is_fluid && P.body[i] > 1) {
+    if (model.needs_ghosts()) {
+      Vec<Dim>& g = sample.ghost;
+      if (P.body[i] == 1) g = ghost_offset<Dim>(c.tank, x);
+      if (P.body[i] > 1) {
         // Mirror through the obstacle's surface along its distance gradient.
         const auto& o = c.obstacles[P.body[i] - 2];
         const Real sd = obstacle_distance<Dim>(o, x), e = 1e-4 * dx;
@@ -466,8 +466,8 @@ void build_particles(const CaseConfig& c, Particles<Dim>& P) {
         const Real nn = norm(n);
         if (nn > 0) g = n * (-2 * sd / nn);
       }
-      for (int d = 0; d < Dim; ++d) P.ghost[d][i] = g[d];
     }
+    model.set_up(P, i, sample);
   }
 }
 
@@ -477,7 +477,7 @@ Box particle_domain(const CaseConfig& c) {
   const Real per_layer = c.boundary.layout == WallLayout::Staggered ? 0.5 : 1.0;
   // Repulsive walls are a single surface: a particle one spacing beyond it has crossed.
   const Real walls =
-      c.boundary.model == BoundaryKind::Repulsive ? 0 : c.boundary.layers * per_layer * c.particles.dx;
+      WallModel::from_case<Dim>(c).surface_particles() ? 0 : c.boundary.layers * per_layer * c.particles.dx;
   const Real thick = walls + c.particles.dx;
   for (int d = 0; d < Dim; ++d) {
     const Real extent = c.tank.interior.hi[d] - c.tank.interior.lo[d];

@@ -45,7 +45,7 @@ std::vector<Vec<Dim>> obstacle_particles(const ObstacleConfig& o, Real dx, int l
 
 // Repulsive walls: surface particles on the wall faces with their outward
 // unit normals (into the fluid) and the tangential spacing of their row,
-// which sets the width of their window (physics/repulsive.hpp). Each closed
+// which sets the width of their window (physics/boundary/repulsive.hpp). Each closed
 // tank face gets a grid of spacing at most `spacing` that includes its
 // edges, so a face's row ends at the corner where the next face's row
 // begins (corner points appear once per face, each with its own normal).

@@ -1,10 +1,17 @@
 // Geometry and state shared by every term of one particle pair (a, b), computed
-// once per pair in the loop of rates.hpp and handed to each term.
+// once per pair in the loop of rates.hpp and handed to each term, and the
+// pair functions the pair loop, the wall models (boundary/) and the wall
+// reactions share.
 #pragma once
 
 #include <cstddef>
 
+#include <cmath>
+
+#include "damsph/core/particles.hpp"
 #include "damsph/core/types.hpp"
+#include "damsph/physics/eos.hpp"
+#include "damsph/physics/kernel_correction.hpp"
 
 namespace damsph {
 
@@ -24,5 +31,85 @@ struct PairContext {
   // densities): 1/(r2 + eta^2), 1/rho_b and 1/(rho_a + rho_b).
   Real inv_r2_eta2, inv_rho_b, inv_rho_sum;
 };
+
+
+// What a fluid particle a brings to each of its pairs: index, velocity,
+// density, P_a / rho_a^2 and sound speed.
+template <int Dim>
+struct FluidSide {
+  std::size_t i;
+  Vec<Dim> v;
+  Real rho, p_rho2, c;
+};
+
+// The sums a fluid particle gathers over its neighbours.
+template <int Dim>
+struct FluidSums {
+  Vec<Dim> acc{};
+  Vec<Dim> xs{};
+  Real drho = 0;
+  Real de = 0;
+  Real visc_max = 0;
+};
+
+// The evaluation's pair tools: kernel, viscosity, EOS, h and the kernel
+// correction (null without it).
+template <int Dim, class Kernel, class Viscosity>
+struct PairTools {
+  const Kernel& kernel;
+  const Viscosity& visc;
+  const TaitEos& eos;
+  Real h;
+  const KernelCorrection<Dim>* kgc;
+};
+
+// The pair evaluator shared by compute_rates() and boundary_forces(), so the
+// rates, the wall loads and the floating bodies come from the same code.
+// Geometry of the pair (a, b) as a sees it: dx = x_a - x_b, r = |dx|, va = v_a.
+template <bool UseKgc, int Dim, class Kernel>
+DAMSPH_INLINE inline PairContext<Dim> pair_geometry(const Particles<Dim>& P, std::size_t a, std::size_t b,
+                                                    const Vec<Dim>& va, const Vec<Dim>& dx, Real r2, Real r,
+                                                    const Kernel& kernel, const KernelCorrection<Dim>* kgc) {
+  PairContext<Dim> c;
+  c.a = a;
+  c.b = b;
+  c.dx = dx;
+  c.r2 = r2;
+  const Real grad_f = kernel.grad_factor(r);
+  c.vdotr = 0;
+  for (int d = 0; d < Dim; ++d) {
+    c.vab[d] = va[d] - P.v[d][b];
+    c.vdotr += c.vab[d] * dx[d];
+    c.grad[d] = grad_f * dx[d];
+  }
+  if constexpr (UseKgc) c.grad = kgc->apply(a, c.grad);
+  return c;
+}
+
+// Densities, sound speeds, mass and mu of the pair (rho_a, c_a of a given).
+template <int Dim>
+DAMSPH_INLINE inline void pair_state(PairContext<Dim>& c, const Particles<Dim>& P, Real rho_a, Real c_a,
+                                     const TaitEos& eos, Real h) {
+  c.inv_r2_eta2 = 1 / (c.r2 + 0.01 * h * h);
+  c.mu = h * c.vdotr * c.inv_r2_eta2;
+  c.rho_a = rho_a;
+  c.rho_b = P.rho[c.b];
+  c.inv_rho_b = 1 / c.rho_b;
+  c.inv_rho_sum = 1 / (rho_a + c.rho_b);
+  c.c_a = c_a;
+  c.c_b = eos.sound_speed(c.rho_b);
+  c.mass_b = P.mass;
+}
+
+// Momentum pair term: dv_a/dt from b, pressure (pa = P_a/rho_a^2, pb =
+// P_b/rho_b^2) and viscosity. Fluid-fluid and fluid-wall pairs alike.
+template <int Dim, class Viscosity>
+DAMSPH_INLINE inline Vec<Dim> momentum_pair(const PairContext<Dim>& c, Real pa, Real pb, const Viscosity& visc) {
+  Vec<Dim> da;
+  const Real s = -c.mass_b * (pa + pb);
+  for (int d = 0; d < Dim; ++d) da[d] = s * c.grad[d];
+  visc.accumulate(c, da);
+  return da;
+}
 
 }  // namespace damsph

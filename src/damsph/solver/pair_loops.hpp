@@ -35,7 +35,6 @@ template <int Dim>
 struct RateInputs {
   const TaitEos& eos;
   const RateParams& params;
-  Real rho0;                     // reference density (the mDBC floor)
   KernelCorrection<Dim>* kgc;    // null without kernel correction
 };
 

@@ -108,19 +108,7 @@ Simulation<Dim>::Simulation(const CaseConfig& c)
   rate_params_.gravity = c.physics.gravity;
   rate_params_.xsph_eps = c.physics.xsph_epsilon;
   rate_params_.h = c.h;
-  switch (c.boundary.model) {
-    case BoundaryKind::Mdbc: rate_params_.walls = WallTreatment::Mdbc; break;
-    case BoundaryKind::Repulsive: rate_params_.walls = WallTreatment::Repulsive; break;
-    case BoundaryKind::Dynamic: rate_params_.walls = WallTreatment::Dynamic; break;
-  }
-  const auto& b = c.boundary;
-  auto& rep = rate_params_.repulsive;
-  rep.h = c.h;
-  rep.cutoff = b.cutoff_ratio * c.particles.dx;
-  rep.base = b.strength * c.physics.c0 * c.physics.c0;
-  rep.depth_g = b.depth_coefficient * c.physics.gravity;
-  rep.z_swl = c.tank.interior.lo[static_cast<std::size_t>(Dim - 1)] + c.h_swl;
-  rep.impact_c = b.impact_coefficient * c.physics.c0;
+  rate_params_.walls = WallModel::from_case<Dim>(c);
 }
 
 template <int Dim>
@@ -165,7 +153,7 @@ RateLimits Simulation<Dim>::evaluate_rates(bool keep_step_state) {
   sort_by_cell(keep_step_state);
   ++evaluations_;
   rates_valid_ = true;
-  const RateInputs<Dim> in{eos_, rate_params_, cfg_.physics.rho0, kgc_ ? &*kgc_ : nullptr};
+  const RateInputs<Dim> in{eos_, rate_params_, kgc_ ? &*kgc_ : nullptr};
   return std::visit([&](const auto& kernel) { return evaluate_rates_with(kernel, *P_, cells_, viscosity_, diffusion_, in); },
                     kernel_);
 }

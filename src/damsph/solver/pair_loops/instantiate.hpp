@@ -2,7 +2,6 @@
 // pair_loops/<kernel>.cpp, which instantiates them for that kernel only.
 #pragma once
 
-#include "damsph/physics/boundary.hpp"
 #include "damsph/solver/pair_loops.hpp"
 
 namespace damsph {
@@ -12,7 +11,7 @@ RateLimits evaluate_rates_with(const Kernel& kernel, Particles<Dim>& P, const Ce
                                ViscosityOption& visc, const DiffusionOption& diffusion, const RateInputs<Dim>& in) {
   return std::visit(
       [&](auto& v, const auto& diff) {
-        if (in.params.walls == WallTreatment::Mdbc) mdbc_update<Dim>(P, cells, kernel, in.rho0);
+        in.params.walls.prepare(P, cells, kernel);
         if (in.kgc) in.kgc->prepare(P, cells, kernel);
         v.prepare(P, cells, kernel);
         return compute_rates<Dim>(P, cells, kernel, v, diff, in.eos, in.params, in.kgc);
@@ -24,8 +23,8 @@ template <int Dim, class Kernel, class Neighbors>
 std::vector<Vec<Dim>> boundary_forces_with(const Kernel& kernel, Particles<Dim>& P, const Neighbors& nb,
                                            ViscosityOption& visc, const TaitEos& eos, const RateParams& params,
                                            const KernelCorrection<Dim>* kgc, std::span<const std::uint32_t> targets) {
-  const RepulsiveWall* rep = params.walls == WallTreatment::Repulsive ? &params.repulsive : nullptr;
-  return std::visit([&](auto& v) { return boundary_forces<Dim>(P, nb, kernel, v, eos, targets, kgc, rep); }, visc);
+  return std::visit([&](auto& v) { return boundary_forces<Dim>(P, nb, kernel, v, eos, targets, kgc, params.walls); },
+                    visc);
 }
 
 }  // namespace damsph

@@ -1,5 +1,3 @@
-// Boundary treatments beyond plain dynamic boundary particles.
-//
 // Modified dynamic boundary, mDBC (English et al. 2022, Comput. Part. Mech.
 // 9, 911): each wall particle b has a ghost node x_g = x_b + g_b, its mirror
 // through the wall face. The fluid density and its gradient at x_g come
@@ -20,11 +18,10 @@
 #include "damsph/core/particles.hpp"
 #include "damsph/core/small_matrix.hpp"
 #include "damsph/nsearch/cell_list.hpp"
+#include "damsph/physics/boundary/dynamic.hpp"
+#include "damsph/physics/boundary/sample.hpp"
 
 namespace damsph {
-
-// Repulsive: see repulsive.hpp.
-enum class WallTreatment { Dynamic, Mdbc, Repulsive };
 
 template <int Dim, class Kernel, class Neighbors>
 void mdbc_update(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel, Real rho0) {
@@ -72,5 +69,24 @@ void mdbc_update(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel, R
   }
 }
 
+// The wall model: ghost offsets at set-up, the ghost densities before each
+// evaluation, and the dynamic boundary's fluid-wall pair and reaction.
+struct MdbcWall {
+  static constexpr bool wall_continuity = false;
+  Real rho0 = 1000;  // the density floor, kg/m^3
+
+  template <int Dim>
+  static void enable_fields(Particles<Dim>& P) {
+    P.enable_ghosts();
+  }
+  template <int Dim>
+  static void set_up(Particles<Dim>& P, std::size_t i, const WallSample<Dim>& s) {
+    for (int d = 0; d < Dim; ++d) P.ghost[d][i] = s.ghost[d];
+  }
+  template <int Dim, class Kernel, class Neighbors>
+  void prepare(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel) const {
+    mdbc_update<Dim>(P, nb, kernel, rho0);
+  }
+};
 
 }  // namespace damsph

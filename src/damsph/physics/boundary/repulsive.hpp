@@ -45,10 +45,13 @@
 #include <cmath>
 
 #include "damsph/core/particles.hpp"
+#include "damsph/physics/boundary/sample.hpp"
+#include "damsph/physics/pair.hpp"
 
 namespace damsph {
 
 struct RepulsiveWall {
+  static constexpr bool wall_continuity = false;
   Real h = 0;            // smoothing length, m
   Real cutoff = 0;       // y_c, m
   Real base = 0;         // eps0 c0^2, m^2/s^2
@@ -113,6 +116,36 @@ struct RepulsiveWall {
     const Real un = dot(vak, n);
     const Real a = (base + depth_g * std::max(z_swl - z_a, Real(0)) + impact_c * std::max(-un, Real(0))) / h;
     return n * (P.wall_weight[k] * win * a * profile(y));
+  }
+
+  // Set-up: each surface particle's normal, window width and partition
+  // weight (and the reference normal that moving bodies turn).
+  template <int Dim>
+  static void enable_fields(Particles<Dim>& P) {
+    P.enable_wall_normals();
+  }
+  template <int Dim>
+  static void set_up(Particles<Dim>& P, std::size_t i, const WallSample<Dim>& s) {
+    for (int d = 0; d < Dim; ++d) P.wall_normal[d][i] = s.normal[d];
+    P.wall_spacing[i] = s.window;
+    P.wall_weight[i] = s.weight;
+    if (P.has_motion())
+      for (int d = 0; d < Dim; ++d) P.n_ref[d][i] = s.normal[d];
+  }
+
+  // Fluid particle a with surface neighbour j (dx = x_a - x_j): the
+  // repulsive acceleration and nothing else.
+  template <int Dim>
+  DAMSPH_INLINE void fluid_pair(const Particles<Dim>& P, const FluidSide<Dim>& a, std::size_t j, const Vec<Dim>& dx,
+                                FluidSums<Dim>& s) const {
+    s.acc += accel<Dim>(P, j, dx, a.v - P.vel(j), P.x[vertical_axis<Dim>][a.i]);
+  }
+
+  // The force on surface particle b from fluid particle a: -m_a times a's
+  // repulsive acceleration.
+  template <int Dim>
+  DAMSPH_INLINE Vec<Dim> reaction(const Particles<Dim>& P, std::size_t a, std::size_t b, const Vec<Dim>& dx) const {
+    return accel<Dim>(P, b, dx, P.vel(a) - P.vel(b), P.x[vertical_axis<Dim>][a]) * (-P.mass);
   }
 };
 
