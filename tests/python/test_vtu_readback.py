@@ -83,4 +83,55 @@ for dim, lo, hi, fhi, dx in [(2, [0.0, 0.0], [0.4, 0.2], [0.1, 0.1], 0.01),
         check(abs(rows[-1, 11] - np.linalg.norm(last["velocity"][last["kind"] == 0], axis=1).max()) < 1e-5,
               f"{dim}D: series max_speed equals the last frame's")
 
+# mDBC walls in a frame carry the ghost-node state the pair loop saw at that
+# time, the state a wall sensor reads: a floor sensor covering one wall
+# particle reads that particle's pressure in the frame, and writing frames
+# leaves the solution unchanged (series.csv equal with frames off).
+MDBC = """[case]
+name = "mdbc_frames"
+dimension = 2
+[tank]
+min = [0.0, 0.0]
+max = [0.4, 0.2]
+[[fluid]]
+min = [0.0, 0.0]
+max = [0.1, 0.1]
+[particles]
+dx = 0.01
+[boundary]
+model = "mdbc"
+[time]
+end = 0.3
+[output]
+frames = {frames}
+frame_interval = 0.1
+sensor_interval = 0.1
+[[sensor]]
+name = "floor"
+at = [0.205, 0.0]
+normal = [0, 1]
+diameter = 0.004
+"""
+with tempfile.TemporaryDirectory() as d:
+    series = []
+    for frames in ("true", "false"):
+        case = os.path.join(d, f"m_{frames}.toml")
+        with open(case, "w") as f:
+            f.write(MDBC.format(frames=frames))
+        out = os.path.join(d, f"out_{frames}")
+        subprocess.run([exe, "run", case, "--out", out, "--quiet"], check=True)
+        series.append(open(os.path.join(out, "series.csv")).read())
+        if frames == "true":
+            sensor = np.loadtxt(os.path.join(out, "sensors.csv"), delimiter=",", skiprows=1)
+            frame_p = []
+            for t, parts in dfr.frame_list(out):
+                w = dfr.read_frame(parts["walls"])
+                k = np.argmin(np.hypot(w["points"][:, 0] - 0.205, w["points"][:, 2]))
+                frame_p.append(w["pressure"][k])
+            check(len(frame_p) == len(sensor), "mDBC: a sensor row for every frame")
+            check(np.max(sensor[:, 1]) > 100, "mDBC: the floor sensor sees the flood (p > 100 Pa)")
+            check(np.allclose(frame_p, sensor[:, 1], rtol=1e-6, atol=1e-6),
+                  f"mDBC: the walls frame's pressure equals the sensor's ({frame_p} vs {list(sensor[:, 1])})")
+    check(series[0] == series[1], "mDBC: frames do not change the solution (series.csv the same without them)")
+
 finish()

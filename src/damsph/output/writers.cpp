@@ -274,7 +274,7 @@ void RunWriters<Dim>::frame(Simulation<Dim>& sim) {
   auto parts = frame_parts(frame_times_.size());
   sim.refresh_pressure();
   write_vtu<Dim>(out_ / parts[0].file, sim.particles(), sim.time(), ParticleSet::Fluid);
-  write_vtu<Dim>(out_ / parts[1].file, sim.particles(), sim.time(), ParticleSet::Walls);
+  sim.with_wall_state([&] { write_vtu<Dim>(out_ / parts[1].file, sim.particles(), sim.time(), ParticleSet::Walls); });
   pvd_.add(sim.time(), std::move(parts));
   frame_times_.push_back(sim.time());
 }

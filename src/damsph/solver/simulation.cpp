@@ -288,6 +288,43 @@ std::vector<Real> Simulation<Dim>::sensor_pressures() {
 }
 
 template <int Dim>
+void Simulation<Dim>::with_wall_state(const std::function<void()>& write) {
+  const auto& walls = rate_params_.walls;
+  if (walls.kind != WallTreatment::Mdbc) {
+    refresh_pressure();
+    write();
+    return;
+  }
+  index_for_sampling();
+  auto& P = *P_;
+  const std::vector<std::uint32_t> targets = wall_particles(nullptr);
+  std::vector<Real> rho(targets.size());
+  std::visit(
+      [&](const auto& kernel) {
+        const auto& cells = *sample_cells_;
+        const PositionsView<Dim> X = P.positions();
+#pragma omp parallel for schedule(dynamic, 256)
+        for (std::size_t t = 0; t < targets.size(); ++t)
+          rho[t] = mdbc_density<Dim>(P, cells, kernel, walls.mdbc.rho0, X, targets[t]);
+      },
+      kernel_);
+  // Swapped in and out: the stored (step-start) densities come back exactly,
+  // so frames never change the solution; pressures follow the densities.
+  auto swap_in = [&] {
+    for (std::size_t t = 0; t < targets.size(); ++t) std::swap(P.rho[targets[t]], rho[t]);
+    for (const std::uint32_t b : targets) P.p[b] = eos_.pressure(P.rho[b]);
+  };
+  swap_in();
+  try {
+    write();
+  } catch (...) {
+    swap_in();
+    throw;
+  }
+  swap_in();
+}
+
+template <int Dim>
 std::vector<ProbeSample<Dim>> Simulation<Dim>::probe(const std::vector<Vec<Dim>>& points) {
   index_for_sampling();
   const auto& cells = *sample_cells_;

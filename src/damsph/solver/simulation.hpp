@@ -2,6 +2,7 @@
 // pipeline. Library code: no globals, no exit(); errors are exceptions.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -107,6 +108,11 @@ class Simulation {
   std::vector<ProbeSample<Dim>> probe(const std::vector<Vec<Dim>>& points);
   // The pressure at each [[sensor]] of the case, Pa (output/sensors.hpp).
   std::vector<Real> sensor_pressures();
+  // Runs `write` with the wall particles' density and pressure set to the
+  // wall-side state the pair loop sees (mDBC: the ghost-node values, which
+  // live only inside an evaluation; the integrators carry the step-start
+  // value), then restores the stored values bit for bit. For frame writers.
+  void with_wall_state(const std::function<void()>& write);
   // The complete state between two steps (every registered field, Transient
   // rates included since symplectic and Beeman start a step from them;
   // integrator memory, counters, floating bodies) into or out of a
