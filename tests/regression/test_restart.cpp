@@ -97,8 +97,9 @@ void expect_same_outputs(const fs::path& a, const fs::path& b) {
   }
   for (const auto& e : fs::recursive_directory_iterator(b)) {
     const auto rel = fs::relative(e.path(), b);
-    if (e.is_regular_file() && rel.string().rfind("checkpoints", 0) != 0)
+    if (e.is_regular_file() && rel.string().rfind("checkpoints", 0) != 0) {
       EXPECT_TRUE(fs::exists(a / rel)) << rel << " only in the restarted run";
+    }
   }
   EXPECT_GE(n, 14u);  // 7 frames (fluid and walls files), pvd, 7 CSVs, 3 profiles, case.toml
   EXPECT_TRUE(fs::exists(a / "sensors.csv") && fs::exists(a / "sensors_filtered.csv"));
@@ -269,8 +270,8 @@ TEST_P(OutputSettings, GiveTheSameSolution) {
   }
   EXPECT_TRUE(fs::is_empty(c / "frames"));
   // The last series row (written at the end time by each run).
-  auto last_row = [](const fs::path& run) {
-    auto text = read(run / "series.csv");
+  auto last_row = [](const fs::path& folder) {
+    auto text = read(folder / "series.csv");
     text.pop_back();
     return text.substr(text.rfind('\n') + 1);
   };

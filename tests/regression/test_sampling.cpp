@@ -69,7 +69,9 @@ diameter = 0.002
     if (n == steps / 2) {
       EXPECT_GT(sensed[0], 0.0) << "the far wall sensor is under water";
     }
-    if (n == steps / 2) EXPECT_NE(loads[1].force[0], 0.0) << "the gate sees the water";
+    if (n == steps / 2) {
+      EXPECT_NE(loads[1].force[0], 0.0) << "the gate sees the water";
+    }
     if (n % 7 == 0) sparse.probe(probes);
     if (n % 11 == 0) sparse.body_loads();
     if (n % 5 == 0) sparse.sensor_pressures();

@@ -175,6 +175,8 @@ TEST(CellListByKind, SplitMatchesKindsAndUnkindedListIsRefused) {
       ASSERT_EQ(wall, bf_wall) << "particle " << i;
       for (const std::size_t j : fluid) ASSERT_EQ(ks[j], 0);
       for (const std::size_t j : wall) ASSERT_EQ(ks[j], 1);
-      if (!walls) ASSERT_TRUE(wall.empty());
+      if (!walls) {
+        ASSERT_TRUE(wall.empty());
+      }
     }
 }

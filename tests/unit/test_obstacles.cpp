@@ -69,7 +69,9 @@ max = [0.5, 0.1]
   for (std::size_t i = 0; i < P.size(); ++i) {
     const Vec<2> x = P.pos(i);
     const Real sd = obstacle_distance<2>(c.obstacles[0], x);
-    if (P.is_fluid(i)) EXPECT_GE(sd, 0.5 * dx - 1e-12);
+    if (P.is_fluid(i)) {
+      EXPECT_GE(sd, 0.5 * dx - 1e-12);
+    }
     if (P.body[i] == 2) {
       EXPECT_LT(sd, 0);
       EXPECT_GE(sd, -dx - 1e-12);  // two staggered layers: a band dx deep

@@ -23,7 +23,7 @@ namespace {
 TEST(FourtakasSeries, MatchesClosedFormOverTheSupport) {
   const Real rho0 = 1000, g = 9.81, gamma = 7;
   // (c0, h): the peer dam breaks in 2D and 3D, and a coarse case with a low c0.
-  for (const auto [c0, h] : {std::pair{88.3672, 0.0141}, std::pair{33.6755, 0.0147}, std::pair{20.0, 0.02}}) {
+  for (const auto& [c0, h] : {std::pair{88.3672, 0.0141}, std::pair{33.6755, 0.0147}, std::pair{20.0, 0.02}}) {
     const Real B = c0 * c0 * rho0 / gamma;
     const Fourtakas f(0.1, h, c0, rho0, g, B, gamma);
     EXPECT_GT(f.series_terms(), 2);
