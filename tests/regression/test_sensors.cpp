@@ -1,6 +1,6 @@
 // Wall pressure sensors ([[sensor]]): in still water a sensor on a side wall
-// reads the hydrostatic pressure rho0 g (d - z) at its height (mDBC settled;
-// dynamic walls at the start, see expect_hydrostatic), in 2D and 3D; the area average equals the point value on a
+// reads the hydrostatic pressure rho0 g (d - z) at its height once settled
+// (mDBC also at the start, see expect_hydrostatic), in 2D and 3D; the area average equals the point value on a
 // uniform field; bad sensor keys are refused with exit 2 naming the key, and
 // nothing is written.
 #include <fmt/format.h>
@@ -70,12 +70,12 @@ Readings readings(const CaseConfig& c) {
 // behind the face and wall pressures are noisier than the fluid's: the
 // tolerance is `rel` of the floor pressure rho0 g d plus rho0 g dx / 2.
 //
-// mDBC: the settled reading. Dynamic walls: the reading at t = 0 (the walls
-// start at the hydrostatic density); after settling, the dynamic wall
-// particles' own pressure falls to about half the hydrostatic value (their
-// density follows the fluid's small motion away from the wall by
-// continuity; measured 0.44-0.49 in 2D), so the settled reading is only
-// required to be positive, below hydrostatic and to grow with depth.
+// Both models settled. mDBC also at t = 0 (the ghost nodes read the
+// hydrostatic fluid). Dynamic walls read the fluid's force on the wall
+// particles over the face (their own pressure settles at about half the
+// fluid's, 0.44-0.49 in 2D); at t = 0 that force is not yet in balance
+// (the walls start at the hydrostatic density and relax within the first
+// few hundredths of a second), so only the settled reading is checked.
 template <int Dim>
 void expect_hydrostatic(const CaseConfig& c, double depth, double rel) {
   const auto r = readings<Dim>(c);
@@ -90,13 +90,8 @@ void expect_hydrostatic(const CaseConfig& c, double depth, double rel) {
         "tolerance %.1f Pa)\n",
         name_of(c.boundary.model), Dim, c.sensors[q].name.c_str(), z, r.initial[q], r.settled[q],
         r.settled[q] / expected, expected, tol);
-    EXPECT_NEAR(r.initial[q], expected, tol) << c.sensors[q].name << " at t = 0";
-    if (mdbc) {
-      EXPECT_NEAR(r.settled[q], expected, tol) << c.sensors[q].name;
-    } else {
-      EXPECT_GT(r.settled[q], 0.2 * expected) << c.sensors[q].name;
-      EXPECT_LT(r.settled[q], expected) << c.sensors[q].name;
-    }
+    if (mdbc) EXPECT_NEAR(r.initial[q], expected, tol) << c.sensors[q].name << " at t = 0";
+    EXPECT_NEAR(r.settled[q], expected, tol) << c.sensors[q].name;
     // Deeper sensors of the same wall and kind read more.
     for (std::size_t o = 0; o < c.sensors.size(); ++o) {
       if (c.sensors[o].normal == c.sensors[q].normal && c.sensors[o].diameter == c.sensors[q].diameter &&
@@ -150,9 +145,15 @@ end = 1.0
 
 INSTANTIATE_TEST_SUITE_P(WallModels, SensorStillWater, ::testing::Values("dynamic", "mdbc"));
 
-// A uniform field (every density the same): the area average, the kernel
-// interpolation and (repulsive walls) the fluid-side reading all give the
-// field's pressure, in 2D and 3D.
+// A uniform field (every density the same): for mDBC (ghost nodes) and
+// repulsive walls (the fluid side) the area average and the kernel
+// interpolation both give the field's pressure. Dynamic walls read the
+// fluid's force on the face's wall particles, which on a wall at the
+// fluid's own pressure is the same everywhere along the wall (area and
+// point sensors, every height, both walls) but not p: the pair sum of a
+// truncated kernel against a wall at the fluid's pressure pushes harder
+// (measured 1.28 p at dx = 0.01 m); settled walls relax to the force that
+// balances the fluid (SensorStillWater).
 TEST(Sensor, AreaAverageEqualsPointValueOnUniformField) {
   for (const std::string walls : {"dynamic", "mdbc", "repulsive"}) {
     const auto c = test::case_from_text(std::string(test::still_water_2d_case()) + side_sensors(2, 0.5, 0),
@@ -164,8 +165,15 @@ TEST(Sensor, AreaAverageEqualsPointValueOnUniformField) {
     const TaitEos eos(c.physics.rho0, c.physics.c0, c.physics.gamma);
     const auto p = sim.sensor_pressures();
     ASSERT_EQ(p.size(), c.sensors.size());
-    for (std::size_t q = 0; q < p.size(); ++q)
-      EXPECT_NEAR(p[q], eos.pressure(rho), 1e-9 * eos.pressure(rho)) << walls << " " << c.sensors[q].name;
+    for (std::size_t q = 0; q < p.size(); ++q) {
+      if (walls == "dynamic") {
+        EXPECT_NEAR(p[q], p[0], 1e-3 * p[0]) << c.sensors[q].name << " against " << c.sensors[0].name;
+        EXPECT_GT(p[q], eos.pressure(rho)) << c.sensors[q].name;
+        EXPECT_LT(p[q], 1.4 * eos.pressure(rho)) << c.sensors[q].name;
+      } else {
+        EXPECT_NEAR(p[q], eos.pressure(rho), 1e-9 * eos.pressure(rho)) << walls << " " << c.sensors[q].name;
+      }
+    }
   }
 }
 

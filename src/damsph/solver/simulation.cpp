@@ -190,6 +190,11 @@ std::vector<std::uint32_t> Simulation<Dim>::wall_particles(const std::vector<std
 template <int Dim>
 std::vector<Vec<Dim>> Simulation<Dim>::sampled_wall_forces(std::span<const std::uint32_t> targets) {
   index_for_sampling();
+  return wall_forces_on_index(targets);
+}
+
+template <int Dim>
+std::vector<Vec<Dim>> Simulation<Dim>::wall_forces_on_index(std::span<const std::uint32_t> targets) {
   if (!sample_visc_) sample_visc_.emplace(viscosity_);
   if (kgc_ && !sample_kgc_) sample_kgc_.emplace();
   const auto& cells = *sample_cells_;
@@ -272,6 +277,24 @@ std::vector<Real> Simulation<Dim>::sensor_pressures() {
   const auto& P = *P_;
   PositionsView<Dim> X;
   for (int d = 0; d < Dim; ++d) X[d] = P.x[d];
+  if (walls.kind == WallTreatment::Dynamic) {
+    // The normal force on each face's particles over its area (sensors.hpp).
+    std::vector<SensorFace> faces;
+    std::vector<std::uint32_t> targets;
+    for (const auto& s : cfg_.sensors) {
+      faces.push_back(sensor_face<Dim>(P, *sample_cells_, s, cfg_.particles.dx, 2 * cfg_.h, cfg_.boundary.layers));
+      targets.insert(targets.end(), faces.back().particles.begin(), faces.back().particles.end());
+    }
+    const std::vector<Vec<Dim>> f = wall_forces_on_index(targets);
+    std::vector<Real> out;
+    std::size_t k = 0;
+    for (std::size_t q = 0; q < faces.size(); ++q) {
+      out.push_back(face_pressure<Dim>(faces[q], cfg_.sensors[q], std::span(f).subspan(k, faces[q].particles.size())));
+      k += faces[q].particles.size();
+    }
+    DAMSPH_CHECK(P_->id == order, "sampling the sensors reordered the particle store");
+    return out;
+  }
   auto out = std::visit(
       [&](const auto& kernel) {
         const auto& cells = *sample_cells_;

@@ -170,6 +170,8 @@ class Simulation {
   std::vector<std::uint32_t> wall_particles(const std::vector<std::uint8_t>* bodies) const;
   // The fluid's force on each of `targets` (wall particles), read-only.
   std::vector<Vec<Dim>> sampled_wall_forces(std::span<const std::uint32_t> targets);
+  // The same on the sampling index as it stands (index_for_sampling() done).
+  std::vector<Vec<Dim>> wall_forces_on_index(std::span<const std::uint32_t> targets);
 
   std::vector<std::uint32_t> perm_, cell_scratch_;
   std::optional<KernelCorrection<Dim>> kgc_;  // when physics.kernel_correction
