@@ -340,6 +340,28 @@ TEST(Cli, SetErrorsSayTheyCameFromSet) {
   EXPECT_NE(r.output.find("--set time.cfl=2: 'time.cfl'"), std::string::npos) << r.output;
 }
 
+// A water depth that is not a whole number of spacings is filled with the
+// nearest whole number: said with the filled depth, the volume change and
+// the sizes that would fill exactly (0.105 m at dx 0.01 m: 10 or 11 layers).
+TEST(Cli, RoundedWaterDepthIsSaidWithTheNearestExactSizes) {
+  const auto dir = damsph::test::temp_dir("cli");
+  std::string text(kTiny);
+  text.replace(text.find("max = [0.1, 0.1]"), 16, "max = [0.1, 0.106]");
+  text += "[wet_bed]\ndepth = 0.015\n";
+  const auto file = damsph::test::write_text(dir / "r.toml", text);
+  const auto r = run("check " + file.string());
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("warning: fluid[0] (line 7) is not a whole number of particle spacings (dx = 0.01 m): z "
+                          "0.106 m filled as 11 layers = 0.11 m (exact: 0.1 or 0.11 m, or dx = 0.009636 m); its "
+                          "water volume is +3.8 % of the case's"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("warning: the wet bed is not a whole number of particle spacings (dx = 0.01 m): z 0.015 m "
+                          "filled as 2 layers = 0.02 m"),
+            std::string::npos)
+      << r.output;
+}
+
 // Allowed but probably not meant: warned by check and in the run's log.
 TEST(Cli, CheckAndRunWarnAboutSuspiciousSetUps) {
   const auto dir = damsph::test::temp_dir("cli");
@@ -359,7 +381,11 @@ at = [0.155, 0.05]
   const auto r = run("check " + file.string());
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("warning: probe 'p1' lies inside obstacle 'gate'"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("warning: fluid[1] is 0.005 m thick along x, less than dx"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("warning: fluid[1] (line 16) is not a whole number of particle spacings (dx = 0.01 m): x "
+                          "0.005 m filled as 1 layer = 0.01 m (exact: 0 or 0.01 m, or dx = 0.005 m); its water "
+                          "volume is +100.0 % of the case's"),
+            std::string::npos)
+      << r.output;
   EXPECT_NE(r.output.find("warning: obstacle 'gate' moves out of the tank (from t = 0.01 s)"), std::string::npos)
       << r.output;
   // The same lines in the run's log; the clean case has none.

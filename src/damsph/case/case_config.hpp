@@ -49,6 +49,7 @@ struct TankConfig {
 
 struct FluidBlock {
   Box box;
+  int line = 0;  // in the case file, for messages
 };
 
 enum class Lattice { Cartesian, Staggered };

@@ -830,6 +830,7 @@ void read_fluid(Section& top, CaseConfig& c) {
   const Box& tank = c.tank.interior;
   for (auto& fs : top.blocks("fluid")) {
     FluidBlock b;
+    b.line = source_line(fs.table());
     b.box.lo = fs.vec("min", c.dimension);
     b.box.hi = fs.vec("max", c.dimension);
     for (int d = 0; d < c.dimension; ++d) {

@@ -94,7 +94,8 @@ class SolidInterior {
 };
 
 // Things that are allowed but probably not meant (logged by check and run):
-// a probe inside an obstacle, water thinner than dx, an obstacle whose
+// a probe inside an obstacle, water not a whole number of spacings deep
+// or long (filled to the nearest whole number), an obstacle whose
 // motion takes it out of the tank or beyond the particle domain.
 std::vector<std::string> case_warnings(const CaseConfig& c);
 
