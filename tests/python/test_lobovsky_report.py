@@ -8,6 +8,7 @@ flags and the convergence figure."""
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -21,24 +22,9 @@ exe, src = sys.argv[1], sys.argv[2]
 g, H, rho = 9.81, 0.3, 1000.0
 ts = math.sqrt(g / H)
 pref = rho * g * H
-CASE = """[case]
-name = "lobovsky_2014"
-dimension = 2
-[tank]
-min = [0.0, 0.0]
-max = [1.61, 0.6]
-[[fluid]]
-min = [0.0, 0.0]
-max = [0.6, 0.3]
-[particles]
-dx = {dx}
-[physics]
-gravity = 9.81
-rho0 = 1000.0
-""" + "".join(f'[[sensor]]\nname = "sensor{k}"\nat = [1.61, {z}]\nnormal = [-1, 0]\ndiameter = 0.0045\n'
-              for k, z in ((1, 0.003), (2, 0.015), (3, 0.03), (4, 0.08))) + \
-    "".join(f'[[gauge]]\nname = "{n}"\nx = {x}\n' for n, x in (("H1", 0.3), ("H2", 0.865), ("H3", 1.114),
-                                                                 ("H4", 1.3625)))
+# The shipped case (its sensors and gauges), at the spacing of each fake run.
+with open(os.path.join(src, "cases", "2d", "lobovsky_2014.toml")) as f:
+    CASE = re.sub(r"(?m)^dx = .*$", "dx = {dx}", f.read().replace("{", "{{").replace("}", "}}"))
 
 # The synthetic sensor p*: a plateau of 0.68 from t* = 3, a 3 ms pulse of
 # height A at t* = T and a 0.4 ms spike of height S on it.
