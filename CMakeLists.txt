@@ -18,6 +18,16 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
+# One case on several MPI ranks (src/damsph/parallel/, docs/mpi.md): on when
+# MPI is found; OFF (or no MPI) builds the same solver, one rank per run.
+if(NOT DEFINED DAMSPH_MPI OR DAMSPH_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only
+  find_package(MPI COMPONENTS CXX)
+endif()
+option(DAMSPH_MPI "Run one case on several MPI ranks (mpirun)" ${MPI_CXX_FOUND})
+if(DAMSPH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "DAMSPH_MPI=ON but no MPI for C++ was found (Debian: libopenmpi-dev)")
+endif()
 
 include(cmake/warnings.cmake)
 include(cmake/version.cmake)
@@ -36,6 +46,7 @@ add_library(damsph_core
   src/damsph/io/vtu.cpp
   src/damsph/output/water_level.cpp
   src/damsph/output/writers.cpp
+  src/damsph/parallel/ranks.cpp
   src/damsph/solver/batch.cpp
   src/damsph/solver/floating.cpp
   src/damsph/solver/manifest.cpp
@@ -58,6 +69,11 @@ set_source_files_properties(src/damsph/core/version.cpp PROPERTIES COMPILE_DEFIN
   "DAMSPH_VERSION=\"${PROJECT_VERSION}\";DAMSPH_GIT_COMMIT=\"${DAMSPH_GIT_COMMIT}\";DAMSPH_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
 target_link_libraries(damsph_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json PRIVATE spdlog::spdlog tomlplusplus::tomlplusplus)
 damsph_set_warnings(damsph_core)
+if(DAMSPH_MPI)
+  # Only ranks.cpp includes MPI; the rest of the library asks it.
+  target_link_libraries(damsph_core PRIVATE MPI::MPI_CXX)
+  set_source_files_properties(src/damsph/parallel/ranks.cpp PROPERTIES COMPILE_DEFINITIONS DAMSPH_MPI=1)
+endif()
 if(DAMSPH_NATIVE)
   target_compile_options(damsph_core PUBLIC -march=native)
 endif()

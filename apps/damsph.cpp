@@ -7,8 +7,10 @@
 
 #include <unistd.h>
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <iostream>
+#include <thread>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -16,6 +18,7 @@
 
 #include "damsph/case/case_config.hpp"
 #include "damsph/geometry/setup.hpp"
+#include "damsph/parallel/ranks.hpp"
 #include "damsph/solver/memory.hpp"
 #include "damsph/solver/run.hpp"
 #include "damsph/solver/study.hpp"
@@ -118,6 +121,7 @@ int validate(const std::string& suite_name, const std::string& out, const std::v
 // 0 completed (or stopped at time.max_steps), 3 unstable, 128 + signal
 // when interrupted (the run wrote a checkpoint: `damsph resume DIR`).
 int run_exit_code(const damsph::RunSummary& s) {
+  if (!damsph::Ranks::world().root()) return s.status == "interrupted" ? 128 + s.signal : s.status == "unstable" ? 3 : 0;
   if (s.status == "unstable") {
     std::cerr << "damsph: run unstable: " << s.reason << "\n";
     return 3;
@@ -284,7 +288,19 @@ int geometry(const damsph::CaseConfig& cfg, const Args& a) {
 }
 
 // The chosen command; library errors propagate to main.
+// Only `run` and `resume` share one case between MPI ranks; the rest would
+// repeat their work (and their files) on every rank.
+void refuse_several_ranks(const Args& a) {
+  const int n = damsph::Ranks::world().size;
+  if (n == 1 || *a.run || *a.resume) return;
+  throw damsph::CaseError("mpirun", 0, "",
+                          fmt::format("only `damsph run` and `damsph resume` run on several MPI ranks ({} here); "
+                                      "start this command without mpirun (or with -np 1)",
+                                      n));
+}
+
 int dispatch(const Args& a) {
+  refuse_several_ranks(a);
   if (*a.validate) {
     set_threads(a.threads);
     return validate(a.suite_name, a.out_dir, a.sets, a.quick, a.force);
@@ -312,6 +328,21 @@ int dispatch(const Args& a) {
   opt.console_log = !a.quiet;
   return run_exit_code(damsph::run_case(cfg, opt));
 }
+// An error's message and exit code. On one rank, returned. On several, the
+// ranks may have diverged (only the first writes files, so an output error
+// is its own): the job ends with MPI_Abort, so no rank waits for another
+// forever. A case error is the same on every rank, so only the first says it,
+// and the others give it a moment to.
+int failed(int code, const std::string& message, bool same_on_every_rank) {
+  const auto ranks = damsph::Ranks::world();
+  if (ranks.root())
+    std::cerr << message << std::endl;
+  else if (!same_on_every_rank)
+    std::cerr << "rank " << ranks.rank << ": " << message << std::endl;
+  if (ranks.size == 1) return code;
+  if (!ranks.root() && same_on_every_rank) std::this_thread::sleep_for(std::chrono::seconds(2));
+  ranks.abort(code);
+}
 }  // namespace
 
 // Anything not a case or output error is a bug: reported as such, exit 1.
@@ -324,6 +355,8 @@ int main(int argc, char** argv) try {
     setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
     execv("/proc/self/exe", argv);  // returns only on failure: run as is
   }
+  // Under mpirun, one of the job's ranks (docs/mpi.md); else one rank.
+  const damsph::MpiSession mpi(argc, argv);
   CLI::App app{"damsph: weakly-compressible SPH for dam-break floods and the forces on structures"};
   // The version, and where this binary takes its scripts and shipped cases from.
   app.set_version_flag("--version", fmt::format("{}\ntools: {}\ncases: {}", damsph::version_text(),
@@ -342,11 +375,11 @@ int main(int argc, char** argv) try {
   try {
     return dispatch(args);
   } catch (const damsph::CaseError& e) {
-    std::cerr << "damsph: error: " << e.what() << "\n";
-    return 2;
+    return failed(2, std::string("damsph: error: ") + e.what(), true);
   } catch (const damsph::OutputError& e) {
-    std::cerr << "damsph: error: " << e.what() << "\n";
-    return 2;
+    return failed(2, std::string("damsph: error: ") + e.what(), false);
+  } catch (const std::exception& e) {
+    return failed(1, std::string("damsph: internal error: ") + e.what(), false);
   }
 } catch (const std::exception& e) {
   std::cerr << "damsph: internal error: " << e.what() << "\n";

@@ -34,6 +34,16 @@ add_dependencies(regression_tests damsph)
 target_compile_definitions(regression_tests PRIVATE DAMSPH_BUILD_DIR="${PROJECT_BINARY_DIR}"
                                                     DAMSPH_CMAKE="${CMAKE_COMMAND}"
                                                     DAMSPH_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
+# MPI ranks (tests/mpi/): the split, and runs under mpirun compared with the
+# plain run (skipped in a build without MPI). Labels mpi and regression.
+damsph_test(mpi_tests mpi mpi/test_split.cpp mpi/test_mpi_runs.cpp)
+add_dependencies(mpi_tests damsph)
+# Discovery passes one label only; the second goes on after it (run by ctest
+# after the discovered tests' own file, which lists them in mpi_tests_TESTS).
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/mpi_tests_labels.cmake
+     "set_tests_properties(\${mpi_tests_TESTS} PROPERTIES LABELS \"mpi;regression\")\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/mpi_tests_labels.cmake)
+target_compile_definitions(mpi_tests PRIVATE DAMSPH_MPIEXEC="$<IF:$<BOOL:${MPIEXEC_EXECUTABLE}>,${MPIEXEC_EXECUTABLE},mpirun>")
 damsph_test(validation_quick_tests validation_quick validation/test_martin_moyce.cpp)
 # Full validation (finer resolutions, on demand: scripts/validate-full.sh).
 damsph_test(validation_full_tests validation_full validation/test_martin_moyce.cpp

@@ -131,6 +131,8 @@ TEST(Cli, SummaryHoldsEveryFigureAsJson) {
                                       "end_time",
                                       "wall_seconds",
                                       "threads",
+                                      "ranks",
+                                      "rate_exchange_seconds",
                                       "particle_steps_per_second",
                                       "particle_force_evaluations_per_second",
                                       "bytes_per_particle",
@@ -156,6 +158,8 @@ TEST(Cli, SummaryHoldsEveryFigureAsJson) {
   EXPECT_EQ(j["dimension"], 2);
   EXPECT_EQ(j["fluid_particles"], 100);  // 0.1 m x 0.1 m at dx = 0.01 m
   EXPECT_EQ(j["threads"], 1);
+  EXPECT_EQ(j["ranks"], 1);  // no mpirun
+  EXPECT_EQ(j["rate_exchange_seconds"], 0);
   EXPECT_EQ(j["end_time"].get<double>(), 0.02);
   const auto steps = j["steps"].get<long>();
   EXPECT_GT(steps, 0);

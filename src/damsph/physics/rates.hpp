@@ -41,11 +41,21 @@ struct RateLimits {
   Real thermal_rate = 0;
 };
 
+// The blocks of rate_block particles one evaluation computes, [lo, hi)
+// (default all; the others keep their rates, for a caller that gathers them
+// from elsewhere), and where it puts each block's heat (one per block).
+struct RateBlocks {
+  std::size_t lo = 0;
+  std::size_t hi = std::numeric_limits<std::size_t>::max();
+  std::span<Real> heat;  // when not empty
+};
+
 struct RateParams {
   Real gravity = 9.81;  // m/s^2 along -z
   Real xsph_eps = 0.5;
   Real h = 0;  // m
   WallModel walls;
+  RateBlocks blocks;
 };
 
 // Particles per block of the parallel loop: each block is summed by one
@@ -150,10 +160,11 @@ struct RatePass {
     Real dtcv = std::numeric_limits<Real>::infinity();
     const std::size_t blocks = (n + rate_block - 1) / rate_block;
     std::vector<Real> block_heat(blocks, 0);
+    const std::size_t blk_hi = std::min(blocks, prm.blocks.hi);
     // Dynamic blocks: wall particles are cheap and cluster in index ranges.
     // Each particle's sums do not depend on which thread computes them.
 #pragma omp parallel for schedule(dynamic, 1) reduction(min : dtf, dtcv)
-    for (std::size_t blk = 0; blk < blocks; ++blk) {
+    for (std::size_t blk = prm.blocks.lo; blk < blk_hi; ++blk) {
       Real heat = 0;
       const std::size_t end = std::min(n, (blk + 1) * rate_block);
       for (std::size_t i = blk * rate_block; i < end; ++i) {
@@ -175,6 +186,7 @@ struct RatePass {
       }
       block_heat[blk] = heat;
     }
+    if (prm.blocks.heat.size() == blocks) std::copy(block_heat.begin(), block_heat.end(), prm.blocks.heat.begin());
     Real heat = 0;
     for (const Real b : block_heat) heat += b;
     return {dtf, dtcv, heat};

@@ -29,6 +29,7 @@
 #include "damsph/io/vtu.hpp"
 #include "damsph/output/schedule.hpp"
 #include "damsph/output/writers.hpp"
+#include "damsph/parallel/ranks.hpp"
 #include "damsph/solver/run_folder.hpp"
 #include "damsph/solver/simulation.hpp"
 
@@ -65,6 +66,8 @@ std::string summary_json(const CaseConfig& c, const RunSummary& s) {
   j["end_time"] = json_number(c.time.end);
   j["wall_seconds"] = json_number(s.wall_seconds);
   j["threads"] = s.threads;
+  j["ranks"] = s.ranks;
+  j["rate_exchange_seconds"] = json_number(s.exchange_seconds);
   j["particle_steps_per_second"] = json_number(per_second(s.steps));
   j["particle_force_evaluations_per_second"] = json_number(per_second(s.force_evaluations));
   j["bytes_per_particle"] = json_number(s.bytes_per_particle);
@@ -233,10 +236,12 @@ class ProgressMeter {
 };
 
 // The run's log (damsph.log, and stderr unless quiet) and its progress
-// lines (damsph.log, and stderr when that is not a terminal).
+// lines (damsph.log, and stderr when that is not a terminal). On ranks
+// other than the first, loggers without sinks: they say nothing.
 struct RunLogs {
-  RunLogs(const RunOptions& opt, bool resuming)
-      : file(std::make_shared<spdlog::sinks::basic_file_sink_mt>((opt.out / "damsph.log").string(), !resuming)),
+  RunLogs(const RunOptions& opt, bool resuming, bool root)
+      : file(root ? std::make_shared<spdlog::sinks::basic_file_sink_mt>((opt.out / "damsph.log").string(), !resuming)
+                  : nullptr),
         sinks(log_sinks(file, opt)),
         progress_sinks(progress_sinks_of(sinks, opt)),
         log("damsph", sinks.begin(), sinks.end()),
@@ -246,12 +251,14 @@ struct RunLogs {
     progress.flush_on(spdlog::level::info);
   }
   static std::vector<spdlog::sink_ptr> log_sinks(const spdlog::sink_ptr& file, const RunOptions& opt) {
+    if (!file) return {};
     std::vector<spdlog::sink_ptr> s{file};
     if (opt.console_log) s.push_back(std::make_shared<spdlog::sinks::stderr_color_sink_mt>());
     return s;
   }
   static std::vector<spdlog::sink_ptr> progress_sinks_of(const std::vector<spdlog::sink_ptr>& to_log,
                                                          const RunOptions& opt) {
+    if (to_log.empty()) return {};
     std::vector<spdlog::sink_ptr> s{to_log.front()};
     if (opt.progress && opt.console_log && !isatty(fileno(stderr))) s.push_back(to_log.back());
     return s;
@@ -271,7 +278,10 @@ struct Session {
   const RunOptions& opt;
   Simulation<Dim>& sim;
   RunState& st;
-  RunWriters<Dim>& writers;
+  // Only the first rank writes (null on the others): the run folder's files
+  // and checkpoints. Sampling only reads the state, so skipping it on the
+  // other ranks leaves their state the same.
+  RunWriters<Dim>* writers;
   RunSummary& s;
   std::chrono::steady_clock::time_point wall0;
   Real eps;  // time tolerance of the schedule
@@ -280,39 +290,41 @@ struct Session {
 
   // Every output due now; `at_end` adds what the last step did not write.
   void write_outputs(bool at_end) {
+    if (!writers) return;
     auto& sch = st.schedule;
     const Real t = sim.time();
     auto due = [&](const Cadence& k) { return at_end ? k.missing_at_end(t) : k.due(t, eps); };
-    sch.next_profile = writers.profiles(sim, sch.next_profile);
+    sch.next_profile = writers->profiles(sim, sch.next_profile);
     if (!c.gauges.empty() && due(sch.gauges)) {
-      writers.gauges(sim);
+      writers->gauges(sim);
       sch.gauges.written(t, eps);
     }
     if (due(sch.series)) {
-      writers.series(sim, st.last);
+      writers->series(sim, st.last);
       sch.series.written(t, eps);
     }
     if (due(sch.forces)) {
-      writers.loads(sim);
+      writers->loads(sim);
       sch.forces.written(t, eps);
     }
     if (due(sch.probes)) {
-      writers.probes(sim);
+      writers->probes(sim);
       sch.probes.written(t, eps);
     }
     if (!c.sensors.empty() && due(sch.sensors)) {
-      writers.sensors(sim);
+      writers->sensors(sim);
       sch.sensors.written(t, eps);
     }
     if (c.output.frames && due(sch.frames)) {
-      writers.frame(sim);
+      writers->frame(sim);
       sch.frames.written(t, eps);
     }
   }
 
   void checkpoint() {
-    st.lengths = writers.lengths();
-    st.frame_times = writers.frame_times();
+    if (!writers) return;
+    st.lengths = writers->lengths();
+    st.frame_times = writers->frame_times();
     const double w = wall();
     st.wall_before += w;  // the figure saved is the total so far
     const auto path = write_checkpoint(opt.out, c, sim, st);
@@ -329,6 +341,8 @@ RunSummary begin_summary(const CaseConfig& c, const RunOptions& opt, const Simul
 #ifdef _OPENMP
   s.threads = omp_get_max_threads();
 #endif
+  s.ranks = sim.ranks().size;
+  const std::string ranks = s.ranks > 1 ? fmt::format(" on each of {} ranks", s.ranks) : "";
   s.status = "running";
   s.fluid_particles = st.e0.fluid;
   s.boundary_particles = st.e0.boundary;
@@ -336,13 +350,14 @@ RunSummary begin_summary(const CaseConfig& c, const RunOptions& opt, const Simul
   s.steps = sim.steps();
   if (!resume_from.empty()) {
     s.checkpoint = fs::relative(resume_from, opt.out).string();
-    log.info("damsph {} resuming case '{}' from {} (t = {:.6g} s, step {}) to t = {} s, {} threads", damsph_version(),
-             c.name, s.checkpoint, sim.time(), sim.steps(), c.time.end, s.threads);
+    log.info("damsph {} resuming case '{}' from {} (t = {:.6g} s, step {}) to t = {} s, {} threads{}",
+             damsph_version(), c.name, s.checkpoint, sim.time(), sim.steps(), c.time.end, s.threads, ranks);
   } else {
     log.info(
         "damsph {} case '{}' ({}D): {} fluid + {} boundary particles, dx = {} m, h = {:.15g} m, c0 = {:.4g} m/s, "
-        "{} threads",
-        damsph_version(), c.name, Dim, st.e0.fluid, st.e0.boundary, c.particles.dx, c.h, c.physics.c0, s.threads);
+        "{} threads{}",
+        damsph_version(), c.name, Dim, st.e0.fluid, st.e0.boundary, c.particles.dx, c.h, c.physics.c0, s.threads,
+        ranks);
     for (const auto& w : case_warnings(c)) log.warn("{}", w);
   }
   return s;
@@ -368,7 +383,9 @@ std::optional<Instability> step_to_end(Session<Dim>& r, spdlog::logger& progress
     if ((bad = sim.check_health())) break;
     r.write_outputs(false);
     const auto now = std::chrono::steady_clock::now();
-    if (stop_signal.load() != 0) break;
+    // Every rank stops after the same step (the others would wait for it).
+    if (sim.ranks().any(stop_signal.load() != 0)) break;
+    if (!r.writers) continue;  // the rest writes files and lines
     const bool wall_due = c.output.checkpoint_wall > 0 &&
                           std::chrono::duration<double>(now - last_checkpoint).count() >= c.output.checkpoint_wall;
     if (sch.checkpoints.due(sim.time(), r.eps) || wall_due) {
@@ -391,7 +408,7 @@ std::optional<Instability> step_to_end(Session<Dim>& r, spdlog::logger& progress
     const bool live = tty && now - last_progress > std::chrono::seconds(1);
     const bool logged = now - last_logged > std::chrono::seconds(30);
     if (live || logged) {
-      const auto line = progress.line(sim, r.st.last, r.writers.frame_times().size(), r.wall());
+      const auto line = progress.line(sim, r.st.last, r.writers->frame_times().size(), r.wall());
       if (live) {
         last_progress = now;
         std::fprintf(stderr, "\r  %s   ", line.c_str());
@@ -433,8 +450,12 @@ void finish_run(Session<Dim>& r, const std::optional<Instability>& bad, spdlog::
   // A finished, stopped or interrupted run ends with a checkpoint: it can be
   // resumed, or extended with `damsph resume DIR --set time.end=T`.
   if (!bad) r.checkpoint();
-  r.writers.filtered_sensors();
+  if (r.writers) r.writers->filtered_sensors();
   s.wall_seconds = r.st.wall_before + r.wall();
+  s.exchange_seconds = sim.exchange_seconds();
+  if (s.ranks > 1)
+    log.info("rate exchange between {} ranks: {:.3g} s ({:.1f} % of the wall time)", s.ranks, s.exchange_seconds,
+             r.wall() > 0 ? 100 * s.exchange_seconds / r.wall() : 0.0);
   if (bad) {
     s.status = "unstable";
     s.reason =
@@ -459,7 +480,7 @@ void finish_run(Session<Dim>& r, const std::optional<Instability>& bad, spdlog::
     s.reason = fmt::format("time.max_steps = {} reached at t = {:.6g} s", c.time.max_steps, s.simulated_time);
     log.info("stopped: {}; checkpoint {}", s.reason, s.checkpoint);
   }
-  write_file_atomic(r.opt.out / "summary.json", summary_json(c, s));
+  if (r.writers) write_file_atomic(r.opt.out / "summary.json", summary_json(c, s));
 }
 
 template <int Dim>
@@ -470,29 +491,33 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
   const StopSignals signals;
   // Everything that can fail on bad input (the particles, the memory) comes
   // before the output folder is touched.
+  // With several ranks (every one steps the whole state) only the first
+  // touches the run folder; every rank reads the checkpoint it resumes from.
+  const bool root = Ranks::world().root();
   const auto wall0 = std::chrono::steady_clock::now();
-  if (!resuming) check_output_folder(opt.out, opt.force, c.file);
+  if (!resuming && root) check_output_folder(opt.out, opt.force, c.file);
   Simulation<Dim> sim(c);
-  if (!resuming) {
+  if (!resuming && root) {
     prepare_output_folder(opt.out, opt.force, c.file);
     fs::create_directories(opt.out / "frames");
   }
-  RunLogs logs(opt, resuming);
+  RunLogs logs(opt, resuming, root);
 
-  if (!resuming) write_file_atomic(opt.out / "case.toml", resolved_case_toml(c));
+  if (!resuming && root) write_file_atomic(opt.out / "case.toml", resolved_case_toml(c));
   RunState st;
   if (resuming) {
     st = read_checkpoint(resume_from, sim);
-    remove_after_checkpoint(opt.out, st);
+    if (root) remove_after_checkpoint(opt.out, st);
   } else {
     st.schedule = OutputSchedule::of(c);
     st.e0 = fluid_totals(sim);
   }
-  RunWriters<Dim> writers(c, opt.out, resuming ? &st.lengths : nullptr, st.frame_times);
+  std::optional<RunWriters<Dim>> writers;
+  if (root) writers.emplace(c, opt.out, resuming ? &st.lengths : nullptr, st.frame_times);
   RunSummary s = begin_summary(c, opt, sim, st, resume_from, logs.log);
-  write_file_atomic(opt.out / "summary.json", summary_json(c, s));
+  if (root) write_file_atomic(opt.out / "summary.json", summary_json(c, s));
 
-  Session<Dim> session{c, opt, sim, st, writers, s, wall0, 1e-12 * c.time.end};
+  Session<Dim> session{c, opt, sim, st, writers ? &*writers : nullptr, s, wall0, 1e-12 * c.time.end};
   if (!resuming) session.write_outputs(false);
   const auto bad = step_to_end(session, logs.progress);
   finish_run(session, bad, logs.log);
@@ -572,7 +597,7 @@ RunSummary resume_run(const std::filesystem::path& dir, const std::vector<std::s
   if (c.time.end < h->time)
     throw CaseError("--set", 0, "time.end",
                     fmt::format("{} s is before the checkpoint's time {} s", c.time.end, h->time));
-  if (!sets.empty()) write_file_atomic(case_file, resolved_case_toml(c));
+  if (!sets.empty() && Ranks::world().root()) write_file_atomic(case_file, resolved_case_toml(c));
   opt.out = dir;
   opt.force = false;
   return c.dimension == 2 ? run_dim<2>(c, opt, chosen) : run_dim<3>(c, opt, chosen);

@@ -1,6 +1,7 @@
 #include "damsph/solver/simulation.hpp"
 
 #include <fmt/format.h>
+#include <chrono>
 #include <cmath>
 
 #include "damsph/core/check.hpp"
@@ -155,10 +156,77 @@ RateLimits Simulation<Dim>::evaluate_rates(bool keep_step_state) {
   sort_by_cell(keep_step_state);
   ++evaluations_;
   rates_valid_ = true;
+  if (ranks_.size > 1) split_rate_pass();
   const RateInputs<Dim> in{eos_, rate_params_, kgc_ ? &*kgc_ : nullptr};
-  return std::visit(
+  RateLimits l = std::visit(
       [&](const auto& kernel) { return evaluate_rates_with(kernel, *P_, cells_, viscosity_, diffusion_, in); },
       kernel_);
+  if (ranks_.size > 1) share_rates(l);
+  return l;
+}
+
+// A block's cost: its fluid particles do the full pair sums, wall particles
+// at most a continuity sum over fluid neighbours (counted an eighth). The
+// store is sorted by cell, so a rank's contiguous blocks are a region of
+// space, and the split follows the water.
+template <int Dim>
+void Simulation<Dim>::split_rate_pass() {
+  const auto& P = *P_;
+  const std::size_t n = P.size();
+  const std::size_t blocks = (n + rate_block - 1) / rate_block;
+  block_cost_.assign(blocks, 0);
+  for (std::size_t i = 0; i < n; ++i) block_cost_[i / rate_block] += P.is_fluid(i) ? 8 : 1;
+  rank_blocks_ = split_balanced(block_cost_, ranks_.size);
+  block_heat_.assign(blocks, 0);
+  const IndexRange mine = rank_blocks_[static_cast<std::size_t>(ranks_.rank)];
+  rate_params_.blocks = RateBlocks{mine.lo, mine.hi, block_heat_};
+}
+
+// Every rank computed its blocks from the same state: gathering the rates
+// gives each rank the bits one rank computes alone. One all-gather per
+// evaluation (the latency, not the volume, is what costs on a busy node):
+// each rank's part packs its particles' rates field by field, its blocks'
+// heat and its two time-step limits. The minima are exact, and the heat is
+// summed over all blocks in the order the pass sums them.
+template <int Dim>
+void Simulation<Dim>::share_rates(RateLimits& l) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto& P = *P_;
+  const std::size_t n = P.size();
+  std::vector<std::span<Real>> fields{P.drho};
+  for (int d = 0; d < Dim; ++d) fields.emplace_back(P.acc[d]);
+  for (int d = 0; d < Dim; ++d) fields.emplace_back(P.xsph[d]);
+  const std::size_t ranks = rank_blocks_.size();
+  std::vector<IndexRange> items(ranks), parts(ranks);
+  std::size_t size = 0;
+  for (std::size_t r = 0; r < ranks; ++r) {
+    items[r] = {std::min(n, rank_blocks_[r].lo * rate_block), std::min(n, rank_blocks_[r].hi * rate_block)};
+    const std::size_t count = fields.size() * items[r].size() + rank_blocks_[r].size() + 2;
+    parts[r] = {size, size + count};
+    size += count;
+  }
+  exchange_.resize(size);
+  // One rank's part of exchange_: its rates, block heats, then dt_force and dt_cv.
+  auto each_value = [&](std::size_t r, auto&& f) {
+    std::size_t k = parts[r].lo;
+    for (auto& field : fields)
+      for (std::size_t i = items[r].lo; i < items[r].hi; ++i) f(exchange_[k++], field[i]);
+    for (std::size_t b = rank_blocks_[r].lo; b < rank_blocks_[r].hi; ++b) f(exchange_[k++], block_heat_[b]);
+  };
+  const auto me = static_cast<std::size_t>(ranks_.rank);
+  each_value(me, [](Real& packed, Real value) { packed = value; });
+  exchange_[parts[me].hi - 2] = l.dt_force;
+  exchange_[parts[me].hi - 1] = l.dt_cv;
+  ranks_.allgather(exchange_, parts);
+  for (std::size_t r = 0; r < ranks; ++r) {
+    if (r != me) each_value(r, [](Real packed, Real& value) { value = packed; });
+    l.dt_force = std::min(l.dt_force, exchange_[parts[r].hi - 2]);
+    l.dt_cv = std::min(l.dt_cv, exchange_[parts[r].hi - 1]);
+  }
+  Real heat = 0;
+  for (const Real b : block_heat_) heat += b;
+  l.thermal_rate = heat;
+  exchange_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // Sampling reads the state only: its own cell index (over the solver's grid

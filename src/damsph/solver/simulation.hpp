@@ -16,6 +16,7 @@
 #include "damsph/kernels/kernels.hpp"
 #include "damsph/nsearch/cell_list.hpp"
 #include "damsph/nsearch/index_cells.hpp"
+#include "damsph/parallel/ranks.hpp"
 #include "damsph/physics/density_diffusion.hpp"
 #include "damsph/physics/density_filter.hpp"
 #include "damsph/physics/eos.hpp"
@@ -91,6 +92,11 @@ class Simulation {
   // Sorts by cell and re-evaluates the rates at the current state (public
   // for tests). keep_step_state = false when the step's saved state is dead.
   RateLimits evaluate_rates(bool keep_step_state = true);
+  // The ranks this simulation shares its rate passes with (every rank holds
+  // the whole store and steps it identically), and the wall time spent
+  // exchanging the rates so far, s.
+  const Ranks& ranks() const { return ranks_; }
+  double exchange_seconds() const { return exchange_seconds_; }
   // Brings the pressure field up to date with the densities (for output).
   void refresh_pressure();
 
@@ -164,6 +170,18 @@ class Simulation {
   std::vector<std::uint32_t> wall_particles(const std::vector<std::uint8_t>* bodies) const;
   // The fluid's force on each of `targets` (wall particles), read-only.
   std::vector<Vec<Dim>> sampled_wall_forces(std::span<const std::uint32_t> targets);
+
+  // Several ranks: this rank's share of the rate pass's blocks (balanced by
+  // their cost) into rate_params_, before the pass; after it, every rank's
+  // rates and limits gathered, the heat summed in block order.
+  Ranks ranks_ = Ranks::world();
+  std::vector<IndexRange> rank_blocks_;
+  std::vector<std::size_t> block_cost_;
+  std::vector<Real> block_heat_;
+  std::vector<Real> exchange_;  // the all-gather's buffer
+  double exchange_seconds_ = 0;
+  void split_rate_pass();
+  void share_rates(RateLimits& l);
 
   std::vector<std::uint32_t> perm_, cell_scratch_;
   std::optional<KernelCorrection<Dim>> kgc_;  // when physics.kernel_correction

@@ -1,0 +1,232 @@
+// One case on several MPI ranks (docs/mpi.md): `mpirun -np N damsph run`
+// writes every CSV, frame, profile and summary figure bit for bit as the
+// plain run does, for N = 1 to 4 and with several threads per rank, and a
+// run stopped on 2 ranks resumes on 3 to the same bits. Only the first rank
+// writes. Skipped in a build without MPI.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "damsph/io/files.hpp"
+#include "damsph/parallel/ranks.hpp"
+#include "test_util.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+struct Result {
+  int code;
+  std::string output;
+};
+
+std::string read(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// Runs a shell command line; $D is damsph, $M mpirun (root allowed, more
+// ranks than cores allowed, no core binding: a rank's threads may spread).
+Result sh(const std::string& script) {
+  const auto log = fs::temp_directory_path() / ("damsph_mpi_" + std::to_string(std::rand()) + ".txt");
+  const std::string cmd = "D='" + std::string(DAMSPH_EXE) + "'; M='" + std::string(DAMSPH_MPIEXEC) +
+                          " --oversubscribe --allow-run-as-root --bind-to none'; " + script + " > " + log.string() +
+                          " 2>&1";
+  const int status = std::system(cmd.c_str());
+  const auto out = read(log);
+  fs::remove(log);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+#define SKIP_WITHOUT_MPI() \
+  if (!damsph::mpi_built()) GTEST_SKIP() << "built without MPI (DAMSPH_MPI=OFF)"
+
+// Summary figures but those of the wall clock, threads, ranks and checkpoint.
+std::map<std::string, std::string> figures(const fs::path& run) {
+  std::map<std::string, std::string> m;
+  std::istringstream in(read(run / "summary.json"));
+  for (std::string line; std::getline(in, line);) {
+    const auto q = line.find("\": ");
+    if (q == std::string::npos) continue;
+    const auto key = line.substr(line.find('"') + 1, q - line.find('"') - 1);
+    if (key == "wall_seconds" || key.find("per_second") != std::string::npos || key == "heartbeat" ||
+        key == "checkpoint" || key == "threads" || key == "ranks" || key == "rate_exchange_seconds")
+      continue;
+    m[key] = line.substr(q + 3);
+  }
+  return m;
+}
+
+// The same files in both folders, byte for byte (the log, the summary's
+// clock figures and the checkpoints aside); at least `min_files` compared.
+void expect_same_outputs(const fs::path& a, const fs::path& b, std::size_t min_files) {
+  std::size_t n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(a)) {
+    if (!e.is_regular_file()) continue;
+    const auto rel = fs::relative(e.path(), a);
+    const auto name = rel.string();
+    if (name == "damsph.log" || name == "summary.json" || name.rfind("checkpoints", 0) == 0) continue;
+    ASSERT_TRUE(fs::exists(b / rel)) << name << " missing in " << b;
+    EXPECT_TRUE(read(e.path()) == read(b / rel)) << name << " differs in " << b;
+    ++n;
+  }
+  for (const auto& e : fs::recursive_directory_iterator(b)) {
+    const auto rel = fs::relative(e.path(), b);
+    if (e.is_regular_file() && rel.string().rfind("checkpoints", 0) != 0) {
+      EXPECT_TRUE(fs::exists(a / rel)) << rel << " only in " << b;
+    }
+  }
+  EXPECT_GE(n, min_files);
+  EXPECT_EQ(figures(a), figures(b));
+}
+
+// The plain run (no mpirun), then the same case on each rank count; every
+// output compared with the plain run's.
+void expect_rank_counts_agree(const std::string& name, const std::string& text, const std::vector<int>& counts,
+                              std::size_t min_files, const std::string& sets = "") {
+  const auto dir = damsph::test::temp_dir(name);
+  const auto file = damsph::test::write_text(dir / "case.toml", text);
+  const auto plain = dir / "plain";
+  auto res = sh("$D run " + file.string() + " --out " + plain.string() + " --quiet --threads 1" + sets);
+  ASSERT_EQ(res.code, 0) << res.output;
+  const auto summary = read(plain / "summary.json");
+  ASSERT_EQ(damsph::summary_field(summary, "status"), "completed");
+  ASSERT_GE(std::stol(damsph::summary_field(summary, "steps")), 100) << "a few hundred steps";
+  for (const int n : counts) {
+    const auto out = dir / ("np" + std::to_string(n));
+    res = sh("$M -np " + std::to_string(n) + " $D run " + file.string() + " --out " + out.string() +
+             " --quiet --threads 1" + sets);
+    ASSERT_EQ(res.code, 0) << n << " ranks: " << res.output;
+    EXPECT_TRUE(res.output.empty()) << n << " ranks, --quiet: " << res.output;
+    EXPECT_EQ(damsph::summary_field(read(out / "summary.json"), "ranks"), std::to_string(n));
+    expect_same_outputs(plain, out, min_files);
+  }
+  fs::remove_all(dir);
+}
+
+// The flume of the restart tests at dx = 5 mm (about 2600 particles, 11
+// blocks of the rate pass): a lifting gate, probes, a gauge, profiles.
+std::string gate_case(bool floating, const std::string& walls) {
+  return damsph::test::gate_case("mpi_gate", "predictor_corrector", walls, 0.03, floating, R"([[probe]]
+name = "p1"
+at = [0.1, 0.02]
+[[gauge]]
+name = "g1"
+x = 0.3
+[output]
+frame_interval = 0.01
+series_interval = 0.002
+force_interval = 0.001
+probe_interval = 0.001
+gauge_interval = 0.003
+profile_times = [0.01, 0.02]
+)");
+}
+
+// A 3D tank with a box in the way of a collapsing column (dx = 12.5 mm).
+std::string box_3d_case() {
+  return R"([case]
+name = "mpi_box3d"
+dimension = 3
+[tank]
+min = [0.0, 0.0, 0.0]
+max = [0.3, 0.15, 0.2]
+[[fluid]]
+min = [0.0, 0.0, 0.0]
+max = [0.1, 0.15, 0.125]
+[[obstacle]]
+name = "box"
+shape = "box"
+min = [0.175, 0.05, 0.0]
+max = [0.2125, 0.1, 0.05]
+[particles]
+dx = 0.0125
+[time]
+end = 0.05
+[[probe]]
+name = "p1"
+at = [0.05, 0.075, 0.02]
+[output]
+frame_interval = 0.025
+series_interval = 0.001
+force_interval = 0.001
+probe_interval = 0.001
+)";
+}
+}  // namespace
+
+TEST(MpiRanks, GateCase2dSameBitsOn1To4Ranks) {
+  SKIP_WITHOUT_MPI();
+  // 4 frames x 2 parts, pvd, series, forces, probes, gauges, 2 profiles, case.toml, marker
+  expect_rank_counts_agree("mpi_gate", gate_case(false, "mdbc"), {1, 2, 3, 4}, 14, " --set particles.dx=0.005");
+}
+
+TEST(MpiRanks, FloatingBody2dSameBitsOn2And3Ranks) {
+  SKIP_WITHOUT_MPI();
+  expect_rank_counts_agree("mpi_float", gate_case(true, "dynamic"), {2, 3}, 15, " --set particles.dx=0.005");
+}
+
+TEST(MpiRanks, Obstacle3dSameBitsOn2And3Ranks) {
+  SKIP_WITHOUT_MPI();
+  expect_rank_counts_agree("mpi_box3d", box_3d_case(), {2, 3}, 8);
+}
+
+// Two ranks of two threads each against the plain one-thread run.
+TEST(MpiRanks, TwoRanksOfTwoThreadsSameBits) {
+  SKIP_WITHOUT_MPI();
+  const auto dir = damsph::test::temp_dir("mpi_threads");
+  const auto file = damsph::test::write_text(dir / "case.toml", gate_case(true, "dynamic"));
+  const std::string sets = " --quiet --set particles.dx=0.005";
+  auto res = sh("$D run " + file.string() + " --out " + (dir / "plain").string() + " --threads 1" + sets);
+  ASSERT_EQ(res.code, 0) << res.output;
+  res = sh("$M -np 2 $D run " + file.string() + " --out " + (dir / "np2t2").string() + " --threads 2" + sets);
+  ASSERT_EQ(res.code, 0) << res.output;
+  EXPECT_EQ(damsph::summary_field(read(dir / "np2t2" / "summary.json"), "threads"), "2");
+  expect_same_outputs(dir / "plain", dir / "np2t2", 15);
+  fs::remove_all(dir);
+}
+
+// Stopped on 2 ranks (time.max_steps), resumed on 3 to the end: the
+// checkpoint is the whole state, which every rank reads.
+TEST(MpiRanks, StoppedOnTwoRanksResumedOnThreeSameBits) {
+  SKIP_WITHOUT_MPI();
+  const auto dir = damsph::test::temp_dir("mpi_restart");
+  const auto file = damsph::test::write_text(dir / "case.toml", gate_case(true, "dynamic"));
+  const std::string sets = " --quiet --threads 1 --set particles.dx=0.005";
+  auto res = sh("$D run " + file.string() + " --out " + (dir / "plain").string() + sets);
+  ASSERT_EQ(res.code, 0) << res.output;
+  const auto cut = dir / "cut";
+  res = sh("$M -np 2 $D run " + file.string() + " --out " + cut.string() + sets + " --set time.max_steps=90");
+  ASSERT_EQ(res.code, 0) << res.output;
+  EXPECT_EQ(damsph::summary_field(read(cut / "summary.json"), "status"), "stopped");
+  res = sh("$M -np 3 $D resume " + cut.string() + " --quiet --threads 1 --set time.max_steps=0");
+  ASSERT_EQ(res.code, 0) << res.output;
+  EXPECT_EQ(damsph::summary_field(read(cut / "summary.json"), "status"), "completed");
+  EXPECT_EQ(damsph::summary_field(read(cut / "summary.json"), "ranks"), "3");
+  expect_same_outputs(dir / "plain", cut, 15);
+  fs::remove_all(dir);
+}
+
+// Other commands refuse several ranks (exit 2, one message); a bad case
+// ends every rank with exit 2 and writes nothing.
+TEST(MpiRanks, OtherCommandsAndBadInputEndEveryRank) {
+  SKIP_WITHOUT_MPI();
+  const auto dir = damsph::test::temp_dir("mpi_refuse");
+  const auto file = damsph::test::write_text(dir / "case.toml", gate_case(false, "dynamic"));
+  auto res = sh("$M -np 2 $D check " + file.string());
+  EXPECT_EQ(res.code, 2) << res.output;
+  EXPECT_NE(res.output.find("only `damsph run` and `damsph resume` run on several MPI ranks (2 here)"),
+            std::string::npos)
+      << res.output;
+  res = sh("$M -np 2 $D run " + file.string() + " --out " + (dir / "bad").string() +
+           " --quiet --set particles.dx=-1");
+  EXPECT_EQ(res.code, 2) << res.output;
+  EXPECT_NE(res.output.find("particles.dx"), std::string::npos) << res.output;
+  EXPECT_FALSE(fs::exists(dir / "bad"));
+  fs::remove_all(dir);
+}
