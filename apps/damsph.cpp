@@ -121,7 +121,8 @@ int validate(const std::string& suite_name, const std::string& out, const std::v
 // 0 completed (or stopped at time.max_steps), 3 unstable, 128 + signal
 // when interrupted (the run wrote a checkpoint: `damsph resume DIR`).
 int run_exit_code(const damsph::RunSummary& s) {
-  if (!damsph::Ranks::world().root()) return s.status == "interrupted" ? 128 + s.signal : s.status == "unstable" ? 3 : 0;
+  if (!damsph::Ranks::world().root())
+    return s.status == "interrupted" ? 128 + s.signal : s.status == "unstable" ? 3 : 0;
   if (s.status == "unstable") {
     std::cerr << "damsph: run unstable: " << s.reason << "\n";
     return 3;

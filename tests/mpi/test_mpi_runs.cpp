@@ -223,8 +223,7 @@ TEST(MpiRanks, OtherCommandsAndBadInputEndEveryRank) {
   EXPECT_NE(res.output.find("only `damsph run` and `damsph resume` run on several MPI ranks (2 here)"),
             std::string::npos)
       << res.output;
-  res = sh("$M -np 2 $D run " + file.string() + " --out " + (dir / "bad").string() +
-           " --quiet --set particles.dx=-1");
+  res = sh("$M -np 2 $D run " + file.string() + " --out " + (dir / "bad").string() + " --quiet --set particles.dx=-1");
   EXPECT_EQ(res.code, 2) << res.output;
   EXPECT_NE(res.output.find("particles.dx"), std::string::npos) << res.output;
   EXPECT_FALSE(fs::exists(dir / "bad"));

@@ -350,8 +350,8 @@ RunSummary begin_summary(const CaseConfig& c, const RunOptions& opt, const Simul
   s.steps = sim.steps();
   if (!resume_from.empty()) {
     s.checkpoint = fs::relative(resume_from, opt.out).string();
-    log.info("damsph {} resuming case '{}' from {} (t = {:.6g} s, step {}) to t = {} s, {} threads{}",
-             damsph_version(), c.name, s.checkpoint, sim.time(), sim.steps(), c.time.end, s.threads, ranks);
+    log.info("damsph {} resuming case '{}' from {} (t = {:.6g} s, step {}) to t = {} s, {} threads{}", damsph_version(),
+             c.name, s.checkpoint, sim.time(), sim.steps(), c.time.end, s.threads, ranks);
   } else {
     log.info(
         "damsph {} case '{}' ({}D): {} fluid + {} boundary particles, dx = {} m, h = {:.15g} m, c0 = {:.4g} m/s, "

@@ -42,8 +42,8 @@ struct RunSummary {
   double simulated_time = 0;
   double wall_seconds = 0;
   int threads = 1;
-  int ranks = 1;                  // MPI ranks sharing the rate passes (docs/mpi.md)
-  double exchange_seconds = 0;    // wall time this session spent gathering their rates
+  int ranks = 1;                // MPI ranks sharing the rate passes (docs/mpi.md)
+  double exchange_seconds = 0;  // wall time this session spent gathering their rates
   std::size_t fluid_particles = 0, boundary_particles = 0;
   std::size_t outflow = 0;  // fluid particles removed through open sides
   std::size_t leaked = 0;   // fluid particles removed through closed walls
