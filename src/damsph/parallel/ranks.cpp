@@ -50,15 +50,29 @@ std::vector<IndexRange> split_balanced(std::span<const std::size_t> weights, int
 
 bool mpi_built() { return true; }
 
+namespace {
+// Started by an MPI launcher: mpirun / mpiexec (Open MPI's variables, or
+// MPICH's PMI ones) or srun (PMIx or PMI-2).
+bool under_launcher() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE", "PMI_RANK"})
+    if (std::getenv(v)) return true;
+  return false;
+}
+}  // namespace
+
 MpiSession::MpiSession(int& argc, char**& argv) {
+  // A plain start stays one rank without MPI: Open MPI's start-up on its own
+  // (a singleton) takes about a second, too much for every small run.
+  if (!under_launcher()) return;
   int provided = 0;
   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
 }
 
 MpiSession::~MpiSession() {
-  int finalized = 0;
+  int initialized = 0, finalized = 0;
+  MPI_Initialized(&initialized);
   MPI_Finalized(&finalized);
-  if (!finalized) MPI_Finalize();
+  if (initialized && !finalized) MPI_Finalize();
 }
 
 Ranks Ranks::world() {

@@ -38,7 +38,8 @@ bool mpi_built();
 
 // MPI_Init_thread (funneled: only the thread that calls MPI's functions, the
 // master, communicates) on construction and MPI_Finalize on destruction,
-// for the program's main; nothing without MPI.
+// for the program's main, when an MPI launcher (mpirun, mpiexec, srun)
+// started the process; nothing otherwise or without MPI.
 class MpiSession {
  public:
   MpiSession(int& argc, char**& argv);
