@@ -70,9 +70,13 @@ set_source_files_properties(src/damsph/core/version.cpp PROPERTIES COMPILE_DEFIN
 target_link_libraries(damsph_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json PRIVATE spdlog::spdlog tomlplusplus::tomlplusplus)
 damsph_set_warnings(damsph_core)
 if(DAMSPH_MPI)
-  # Only ranks.cpp includes MPI; the rest of the library asks it.
-  target_link_libraries(damsph_core PRIVATE MPI::MPI_CXX)
-  set_source_files_properties(src/damsph/parallel/ranks.cpp PROPERTIES COMPILE_DEFINITIONS DAMSPH_MPI=1)
+  # Only ranks.cpp includes MPI, so MPI's compile flags go on that file
+  # alone: the rest of the library compiles the same with and without MPI.
+  target_link_libraries(damsph_core PRIVATE $<LINK_ONLY:MPI::MPI_CXX>)
+  set_source_files_properties(src/damsph/parallel/ranks.cpp PROPERTIES
+    COMPILE_DEFINITIONS "DAMSPH_MPI=1;$<TARGET_PROPERTY:MPI::MPI_CXX,INTERFACE_COMPILE_DEFINITIONS>"
+    INCLUDE_DIRECTORIES "$<TARGET_PROPERTY:MPI::MPI_CXX,INTERFACE_INCLUDE_DIRECTORIES>"
+    COMPILE_OPTIONS "$<TARGET_PROPERTY:MPI::MPI_CXX,INTERFACE_COMPILE_OPTIONS>")
 endif()
 if(DAMSPH_NATIVE)
   target_compile_options(damsph_core PUBLIC -march=native)
