@@ -358,6 +358,14 @@ int main(int argc, char** argv) try {
   }
   // Under mpirun, one of the job's ranks (docs/mpi.md); else one rank.
   const damsph::MpiSession mpi(argc, argv);
+  // Without MPI, each process of `mpirun -np N` would run the whole case
+  // into the same folder.
+  if (const auto launched = damsph::launched_ranks(); !damsph::mpi_built() && launched.size > 1) {
+    if (launched.root())
+      std::cerr << "damsph: error: built without MPI (DAMSPH_MPI=OFF), so it cannot share a run between "
+                << launched.size << " ranks; start it without mpirun\n";
+    return 2;
+  }
   CLI::App app{"damsph: weakly-compressible SPH for dam-break floods and the forces on structures"};
   // The version, and where this binary takes its scripts and shipped cases from.
   app.set_version_flag("--version", fmt::format("{}\ntools: {}\ncases: {}", damsph::version_text(),

@@ -2,7 +2,7 @@
 // writes every CSV, frame, profile and summary figure bit for bit as the
 // plain run does, for N = 1 to 4 and with several threads per rank, and a
 // run stopped on 2 ranks resumes on 3 to the same bits. Only the first rank
-// writes. Skipped in a build without MPI.
+// writes. Skipped in a build without MPI, which refuses to run under mpirun.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -227,5 +227,21 @@ TEST(MpiRanks, OtherCommandsAndBadInputEndEveryRank) {
   EXPECT_EQ(res.code, 2) << res.output;
   EXPECT_NE(res.output.find("particles.dx"), std::string::npos) << res.output;
   EXPECT_FALSE(fs::exists(dir / "bad"));
+  fs::remove_all(dir);
+}
+
+// A build without MPI started by mpirun: each process would run the whole
+// case into the same folder, so each refuses (exit 2), nothing written.
+TEST(MpiRanks, BuildWithoutMpiRefusesSeveralRanks) {
+  if (damsph::mpi_built()) GTEST_SKIP() << "built with MPI";
+  if (sh("command -v " + std::string(DAMSPH_MPIEXEC)).code != 0) GTEST_SKIP() << "no mpirun to try it with";
+  const auto dir = damsph::test::temp_dir("mpi_off");
+  const auto file = damsph::test::write_text(dir / "case.toml", gate_case(false, "dynamic"));
+  const auto res = sh("$M -np 2 $D run " + file.string() + " --out " + (dir / "out").string() + " --quiet");
+  EXPECT_EQ(res.code, 2) << res.output;
+  EXPECT_NE(res.output.find("built without MPI (DAMSPH_MPI=OFF), so it cannot share a run between 2 ranks"),
+            std::string::npos)
+      << res.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
   fs::remove_all(dir);
 }

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <initializer_list>
 #include <limits>
 #include <stdexcept>
 
@@ -44,6 +45,18 @@ std::vector<IndexRange> split_balanced(std::span<const std::size_t> weights, int
     out[r] = {lo, item};
   }
   return out;
+}
+
+Ranks launched_ranks() {
+  Ranks r;
+  auto number = [](std::initializer_list<const char*> names, int fallback) {
+    for (const char* v : names)
+      if (const char* s = std::getenv(v)) return std::atoi(s);
+    return fallback;
+  };
+  r.rank = number({"OMPI_COMM_WORLD_RANK", "PMI_RANK", "PMIX_RANK"}, 0);
+  r.size = number({"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}, 1);
+  return r;
 }
 
 #ifdef DAMSPH_MPI

@@ -69,4 +69,9 @@ struct Ranks {
   [[noreturn]] void abort(int code) const;
 };
 
+// The rank and the rank count an MPI launcher gave this process in its
+// environment (Open MPI's mpirun, or a PMI launcher: MPICH, srun), whether
+// or not this build has MPI; {0, 1} when none started it.
+Ranks launched_ranks();
+
 }  // namespace damsph
