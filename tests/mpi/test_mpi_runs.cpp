@@ -35,8 +35,8 @@ std::string read(const fs::path& p) {
 Result sh(const std::string& script) {
   const auto log = fs::temp_directory_path() / ("damsph_mpi_" + std::to_string(std::rand()) + ".txt");
   const std::string cmd = "D='" + std::string(DAMSPH_EXE) + "'; M='" + std::string(DAMSPH_MPIEXEC) +
-                          " --oversubscribe --allow-run-as-root --bind-to none'; " + script + " > " + log.string() +
-                          " 2>&1";
+                          " --oversubscribe --allow-run-as-root --bind-to none'; { " + script + "; } > " +
+                          log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
   const auto out = read(log);
   fs::remove(log);
@@ -209,6 +209,32 @@ TEST(MpiRanks, StoppedOnTwoRanksResumedOnThreeSameBits) {
   EXPECT_EQ(damsph::summary_field(read(cut / "summary.json"), "status"), "completed");
   EXPECT_EQ(damsph::summary_field(read(cut / "summary.json"), "ranks"), "3");
   expect_same_outputs(dir / "plain", cut, 15);
+  fs::remove_all(dir);
+}
+
+// SIGTERM reaches the ranks at different times: they agree to stop after
+// the same step, the first writes the checkpoint, and the run resumes on one
+// rank (no mpirun) to the bits of a plain run to the same end time.
+TEST(MpiRanks, TerminatedOnTwoRanksStopsTogetherAndResumesOnOne) {
+  SKIP_WITHOUT_MPI();
+  const auto dir = damsph::test::temp_dir("mpi_term");
+  const auto file = damsph::test::write_text(dir / "case.toml", gate_case(true, "dynamic"));
+  const std::string sets = " --quiet --threads 1 --set particles.dx=0.005";
+  const auto t = dir / "term";
+  auto res = sh("$M -np 2 $D run " + file.string() + " --out " + t.string() + sets +
+                " --set time.end=100 & p=$!; while ! test -s " + t.string() +
+                "/forces.csv; do sleep 0.01; done; sleep 0.2; kill -TERM $p; wait $p; echo exit $?");
+  const auto summary = read(t / "summary.json");
+  ASSERT_EQ(damsph::summary_field(summary, "status"), "interrupted") << res.output;
+  EXPECT_EQ(damsph::summary_field(summary, "reason").rfind("signal 15", 0), 0u) << summary;
+  ASSERT_FALSE(damsph::summary_field(summary, "checkpoint").empty());
+  // A little past the checkpoint, so the resumed run has steps to take.
+  const std::string end = std::to_string(std::stod(damsph::summary_field(summary, "simulated_time")) + 0.004);
+  res = sh("$D resume " + t.string() + " --quiet --threads 1 --set time.end=" + end);
+  ASSERT_EQ(res.code, 0) << res.output;
+  res = sh("$D run " + file.string() + " --out " + (dir / "plain").string() + sets + " --set time.end=" + end);
+  ASSERT_EQ(res.code, 0) << res.output;
+  expect_same_outputs(dir / "plain", t, 8);
   fs::remove_all(dir);
 }
 
