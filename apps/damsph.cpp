@@ -288,7 +288,6 @@ int geometry(const damsph::CaseConfig& cfg, const Args& a) {
   return 0;
 }
 
-// The chosen command; library errors propagate to main.
 // Only `run` and `resume` share one case between MPI ranks; the rest would
 // repeat their work (and their files) on every rank.
 void refuse_several_ranks(const Args& a) {
@@ -300,6 +299,7 @@ void refuse_several_ranks(const Args& a) {
                                       n));
 }
 
+// The chosen command; library errors propagate to main.
 int dispatch(const Args& a) {
   refuse_several_ranks(a);
   if (*a.validate) {
@@ -329,6 +329,7 @@ int dispatch(const Args& a) {
   opt.console_log = !a.quiet;
   return run_exit_code(damsph::run_case(cfg, opt));
 }
+
 // An error's message and exit code. On one rank, returned. On several, the
 // ranks may have diverged (only the first writes files, so an output error
 // is its own): the job ends with MPI_Abort, so no rank waits for another
