@@ -159,7 +159,9 @@ TEST(Restart, WithShiftingCutTwiceAndResumedGivesTheSameBits) {
 // it (rows, frames) is cut back or written again on resume. The killed run
 // used two threads, the others one.
 TEST(Restart, KilledRunResumedOnAnotherThreadCountGivesTheSameBits) {
-  auto text = gate_and_float("beeman", "dynamic", 0.06);
+  // 0.15 s: the kill, 50 ms of wall time after the first checkpoint (t =
+  // 0.004 s), must land well before the end on a fast machine too.
+  auto text = gate_and_float("beeman", "dynamic", 0.15);
   text += "checkpoint_interval = 0.004\n";
   const auto r = uninterrupted("restart_kill", text);
   const auto k = r.dir / "killed";
@@ -174,7 +176,7 @@ TEST(Restart, KilledRunResumedOnAnotherThreadCountGivesTheSameBits) {
   EXPECT_FALSE(damsph::summary_field(read(k / "summary.json"), "heartbeat").empty());
   // The killed run was extended to 100 s; resuming at the case's end time
   // brings it back to the uninterrupted run.
-  res = sh("$D resume " + k.string() + " --quiet --threads 1 --set time.end=0.06");
+  res = sh("$D resume " + k.string() + " --quiet --threads 1 --set time.end=0.15");
   ASSERT_EQ(res.code, 0) << res.output;
   expect_same_outputs(r.full, k);
 }
