@@ -34,6 +34,7 @@ add_library(damsph_core
   src/damsph/io/files.cpp
   src/damsph/io/json.cpp
   src/damsph/io/vtu.cpp
+  src/damsph/nsearch/near_batch.cpp
   src/damsph/output/water_level.cpp
   src/damsph/output/writers.cpp
   src/damsph/solver/batch.cpp
@@ -58,6 +59,9 @@ set_source_files_properties(src/damsph/core/version.cpp PROPERTIES COMPILE_DEFIN
   "DAMSPH_VERSION=\"${PROJECT_VERSION}\";DAMSPH_GIT_COMMIT=\"${DAMSPH_GIT_COMMIT}\";DAMSPH_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
 target_link_libraries(damsph_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt nlohmann_json::nlohmann_json PRIVATE spdlog::spdlog tomlplusplus::tomlplusplus)
 damsph_set_warnings(damsph_core)
+# The neighbour-selection kernel is compiled for SSE2, AVX2 and AVX-512 and
+# picked at run time; without FMA contraction every clone gives the same bits.
+set_source_files_properties(src/damsph/nsearch/near_batch.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 if(DAMSPH_NATIVE)
   target_compile_options(damsph_core PUBLIC -march=native)
 endif()

@@ -8,6 +8,8 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
+#include <map>
 #include <sstream>
 #include <vector>
 
@@ -22,9 +24,11 @@ struct Result {
   std::string output;
 };
 
-Result run(const std::string& args) {
+// env: "NAME=value" for this command only, or empty.
+Result run(const std::string& args, const std::string& env = "") {
   const auto log = fs::temp_directory_path() / ("damsph_cli_" + std::to_string(std::rand()) + ".txt");
-  const std::string cmd = std::string(DAMSPH_EXE) + " " + args + " > " + log.string() + " 2>&1";
+  const std::string cmd =
+      (env.empty() ? "" : "env " + env + " ") + std::string(DAMSPH_EXE) + " " + args + " > " + log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
   std::ifstream f(log);
   std::stringstream s;
@@ -369,4 +373,49 @@ at = [0.155, 0.05]
   EXPECT_NE(log.find("[warning] probe 'p1' lies inside obstacle 'gate'"), std::string::npos) << log;
   EXPECT_EQ(run("check " + damsph::test::write_text(dir / "c.toml", kTiny).string()).output.find("warning"),
             std::string::npos);
+}
+
+namespace {
+// Every file under dir, by relative name, with its bytes.
+std::map<std::string, std::string> files_under(const fs::path& dir) {
+  std::map<std::string, std::string> m;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) m[fs::relative(e.path(), dir).string()] = read(e.path());
+  return m;
+}
+}  // namespace
+
+// The neighbour-selection kernel is picked for the CPU at run time (AVX-512,
+// AVX2 or the SSE2 baseline); DAMSPH_SIMD=baseline forces the baseline. Both
+// must give the same frames byte for byte, in 2D and 3D.
+TEST(Cli, DispatchedAndBaselineSimdGiveTheSameBytes) {
+  const auto dir = damsph::test::temp_dir("cli_simd");
+  const auto version = run("--version");
+  ASSERT_EQ(version.code, 0) << version.output;
+  EXPECT_NE(version.output.find("simd: "), std::string::npos) << version.output;
+  const auto forced = run("--version", "DAMSPH_SIMD=baseline");
+  EXPECT_NE(forced.output.find("simd: baseline"), std::string::npos) << forced.output;
+  if (version.output.find("simd: baseline") != std::string::npos)
+    std::cout << "this CPU has neither AVX2 nor AVX-512: both runs use the baseline kernel\n";
+  std::string tiny3d = kTiny;
+  tiny3d.replace(tiny3d.find("dimension = 2"), 13, "dimension = 3");
+  tiny3d.replace(tiny3d.find("max = [0.4, 0.2]"), 16, "max = [0.3, 0.12, 0.2]");
+  tiny3d.replace(tiny3d.find("min = [0.0, 0.0]"), 16, "min = [0.0, 0.0, 0.0]");
+  tiny3d.replace(tiny3d.find("min = [0.0, 0.0]"), 16, "min = [0.0, 0.0, 0.0]");
+  tiny3d.replace(tiny3d.find("max = [0.1, 0.1]"), 16, "max = [0.1, 0.12, 0.1]");
+  tiny3d.replace(tiny3d.find("dx = 0.01"), 9, "dx = 0.02");
+  for (const auto& [name, text] : {std::pair{"2d", std::string(kTiny)}, std::pair{"3d", tiny3d}}) {
+    const auto file = damsph::test::write_text(dir / (std::string(name) + ".toml"), text);
+    std::map<std::string, std::string> out[2];
+    for (int forced_baseline = 0; forced_baseline < 2; ++forced_baseline) {
+      const auto o = dir / (std::string(name) + (forced_baseline ? "_baseline" : "_dispatched"));
+      const auto r = run("run " + file.string() + " --out " + o.string() +
+                             " --quiet --threads 2 --set time.end=0.05",
+                         forced_baseline ? "DAMSPH_SIMD=baseline" : "");
+      ASSERT_EQ(r.code, 0) << r.output;
+      out[forced_baseline] = files_under(o / "frames");  // Float64 fields (checkpoints hold wall times)
+    }
+    EXPECT_GE(out[0].size(), 10u) << name << ": fluid and wall frames at t = 0, 0.01, ..., 0.05 expected";
+    EXPECT_TRUE(out[0] == out[1]) << name << ": the baseline kernel gave other bytes";
+  }
 }

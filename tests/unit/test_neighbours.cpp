@@ -9,6 +9,7 @@
 
 #include "damsph/core/particles.hpp"
 #include "damsph/nsearch/cell_list.hpp"
+#include "damsph/nsearch/near_batch.hpp"
 
 using namespace damsph;
 
@@ -178,3 +179,70 @@ TEST(CellListByKind, SplitMatchesKindsAndUnkindedListIsRefused) {
       if (!walls) ASSERT_TRUE(wall.empty());
     }
 }
+
+namespace {
+// One visit of the traversal: which callback, the neighbour, its dx and r2.
+struct Visit {
+  bool wall;
+  std::size_t j;
+  std::array<Real, 3> dx;
+  Real r2;
+  bool operator==(const Visit&) const = default;
+};
+
+// The batched traversal of the rate pass against the plain one: the same
+// neighbours in the same order with the same dx and r2 bits, walls or not.
+// Clumped points put more than one batch block into a cell row, and points
+// beyond the grid are clamped into its edge cells.
+template <int Dim>
+void check_batched(std::uint32_t seed) {
+  static_assert(HasRowRanges<CellList<Dim>, Dim>, "the cell list must take the batched path");
+  static_assert(!HasRowRanges<BruteForceNeighbors<Dim>, Dim>);
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<Real> u(0, 1);
+  const std::size_t n = Dim == 2 ? 1500 : 3000;
+  std::array<std::vector<Real>, Dim> x;
+  std::vector<std::uint8_t> kind(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool clump = i % 5 == 0;
+    for (int d = 0; d < Dim; ++d) x[d].push_back(clump ? 0.4 + 0.02 * u(gen) : 1.2 * u(gen) - 0.1);
+    kind[i] = u(gen) < 0.3 ? std::uint8_t(1) : std::uint8_t(0);
+  }
+  const Real radius = 0.1;
+  Vec<Dim> lo, hi;
+  for (int d = 0; d < Dim; ++d) lo[d] = 0, hi[d] = 1;
+  CellList<Dim> cl(lo, hi, radius);
+  PositionsView<Dim> X0;
+  for (int d = 0; d < Dim; ++d) X0[d] = x[d];
+  std::vector<std::uint32_t> perm, cells;
+  cl.build(X0, perm, cells, kind);
+  std::array<std::vector<Real>, Dim> xs;
+  std::vector<std::uint8_t> ks(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < Dim; ++d) xs[d].push_back(x[d][perm[i]]);
+    ks[i] = kind[perm[i]];
+  }
+  PositionsView<Dim> X;
+  for (int d = 0; d < Dim; ++d) X[d] = xs[d];
+  std::size_t longest = 0;
+  for (const bool walls : {false, true})
+    for (std::size_t i = 0; i < n; ++i) {
+      std::vector<Visit> plain, batched;
+      auto rec = [](std::vector<Visit>& v, bool wall) {
+        return [&v, wall](std::size_t j, const Vec<Dim>& dx, Real r2) {
+          Visit e{wall, j, {0, 0, 0}, r2};
+          for (int d = 0; d < Dim; ++d) e.dx[d] = dx[d];
+          v.push_back(e);
+        };
+      };
+      for_each_neighbor_by_kind<Dim>(cl, X, ks, i, walls, rec(plain, false), rec(plain, true));
+      for_each_neighbor_batched<Dim>(cl, X, ks, i, walls, rec(batched, false), rec(batched, true));
+      ASSERT_EQ(batched, plain) << "particle " << i << " walls " << walls;
+      longest = std::max(longest, plain.size());
+    }
+  EXPECT_GT(longest, 2 * NearBatch<Dim>::block) << "the clump should fill several blocks";
+}
+}  // namespace
+
+TEST(CellListBatched, SameNeighboursOrderAndBitsAsPlainTraversal2D) { check_batched<2>(11); }
+TEST(CellListBatched, SameNeighboursOrderAndBitsAsPlainTraversal3D) { check_batched<3>(12); }

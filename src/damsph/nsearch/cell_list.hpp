@@ -149,6 +149,35 @@ class CellList {
     visit_near(x, p, skip, walls, on_fluid, on_wall, [](std::uint32_t k) DAMSPH_INLINE { return k; });
   }
 
+  // The contiguous index ranges near p, in the order every query visits
+  // them: for each row of cells its fluid range on_range(b, e, false),
+  // then, if `walls` (and the list was built with kinds), its boundary
+  // range on_range(b, e, true). Places in the binned order.
+  template <class R>
+  DAMSPH_INLINE void for_each_row_range(const Vec<Dim>& p, bool walls, R&& on_range) const {
+    std::array<std::int64_t, Dim> ci;
+    for (int d = 0; d < Dim; ++d) ci[d] = cell_coord(p[d], d);
+    const std::int64_t s = split_;
+    const std::int64_t x_lo = std::max<std::int64_t>(ci[0] - s, 0);
+    const std::int64_t x_hi = std::min<std::int64_t>(ci[0] + s, n_[0] - 1);
+    auto row = [&](std::int64_t row_offset) DAMSPH_INLINE {
+      const auto first = static_cast<std::size_t>(row_offset + x_lo);
+      const auto last = static_cast<std::size_t>(row_offset + x_hi + 1);
+      on_range(cell_start_[first], cell_start_[last], false);
+      if (groups_ == 2 && walls) on_range(cell_start_[first + cells_], cell_start_[last + cells_], true);
+    };
+    const std::int64_t y_lo = std::max<std::int64_t>(ci[1] - s, 0);
+    const std::int64_t y_hi = std::min<std::int64_t>(ci[1] + s, n_[1] - 1);
+    if constexpr (Dim == 2) {
+      for (std::int64_t cy = y_lo; cy <= y_hi; ++cy) row(cy * stride_[1]);
+    } else {
+      const std::int64_t z_lo = std::max<std::int64_t>(ci[2] - s, 0);
+      const std::int64_t z_hi = std::min<std::int64_t>(ci[2] + s, n_[2] - 1);
+      for (std::int64_t cz = z_lo; cz <= z_hi; ++cz)
+        for (std::int64_t cy = y_lo; cy <= y_hi; ++cy) row(cz * stride_[2] + cy * stride_[1]);
+    }
+  }
+
   // The traversal behind every query. `index` maps a place in the binned
   // order to a store index: the identity when the store was permuted into
   // that order (the solver), the binning's permutation when it was not
@@ -156,15 +185,8 @@ class CellList {
   template <class FF, class FW, class Index>
   DAMSPH_INLINE void visit_near(const PositionsView<Dim>& x, const Vec<Dim>& p, std::size_t skip, bool walls,
                                 FF& on_fluid, FW& on_wall, Index index) const {
-    std::array<std::int64_t, Dim> ci;
-    for (int d = 0; d < Dim; ++d) ci[d] = cell_coord(p[d], d);
     const Real r2max = radius_ * radius_;
-    const std::int64_t s = split_;
-    const std::int64_t x_lo = std::max<std::int64_t>(ci[0] - s, 0);
-    const std::int64_t x_hi = std::min<std::int64_t>(ci[0] + s, n_[0] - 1);
-    auto range = [&](std::size_t first, std::size_t last, auto& f) DAMSPH_INLINE {
-      const auto b = cell_start_[first];
-      const auto e = cell_start_[last];
+    auto range = [&](std::uint32_t b, std::uint32_t e, auto& f) DAMSPH_INLINE {
       for (std::uint32_t k = b; k < e; ++k) {
         const std::size_t j = index(k);
         if (j == skip) continue;
@@ -177,22 +199,12 @@ class CellList {
         if (r2 < r2max) f(j, dx, r2);
       }
     };
-    auto row = [&](std::int64_t row_offset) DAMSPH_INLINE {
-      const auto first = static_cast<std::size_t>(row_offset + x_lo);
-      const auto last = static_cast<std::size_t>(row_offset + x_hi + 1);
-      range(first, last, on_fluid);
-      if (groups_ == 2 && walls) range(first + cells_, last + cells_, on_wall);
-    };
-    const std::int64_t y_lo = std::max<std::int64_t>(ci[1] - s, 0);
-    const std::int64_t y_hi = std::min<std::int64_t>(ci[1] + s, n_[1] - 1);
-    if constexpr (Dim == 2) {
-      for (std::int64_t cy = y_lo; cy <= y_hi; ++cy) row(cy * stride_[1]);
-    } else {
-      const std::int64_t z_lo = std::max<std::int64_t>(ci[2] - s, 0);
-      const std::int64_t z_hi = std::min<std::int64_t>(ci[2] + s, n_[2] - 1);
-      for (std::int64_t cz = z_lo; cz <= z_hi; ++cz)
-        for (std::int64_t cy = y_lo; cy <= y_hi; ++cy) row(cz * stride_[2] + cy * stride_[1]);
-    }
+    for_each_row_range(p, walls, [&](std::uint32_t b, std::uint32_t e, bool wall) DAMSPH_INLINE {
+      if (wall)
+        range(b, e, on_wall);
+      else
+        range(b, e, on_fluid);
+    });
   }
 
   std::size_t bytes() const { return cell_start_.capacity() * sizeof(std::uint32_t); }

@@ -26,6 +26,7 @@
 
 #include "damsph/core/particles.hpp"
 #include "damsph/nsearch/cell_list.hpp"
+#include "damsph/nsearch/near_batch.hpp"
 #include "damsph/physics/boundary/walls.hpp"
 #include "damsph/physics/eos.hpp"
 #include "damsph/physics/kernel_correction.hpp"
@@ -98,7 +99,7 @@ struct RatePass {
     Real drho = 0;
     if (prm.walls.wall_continuity()) {
       const Vec<Dim> va = P.vel(i);
-      for_each_neighbor_by_kind<Dim>(
+      for_each_neighbor_batched<Dim>(
           nb, X, kind, i, false,
           [&](std::size_t j, const Vec<Dim>& dx, Real r2) DAMSPH_INLINE {
             const PairContext<Dim> c = pair_geometry<UseKgc>(P, i, j, va, dx, r2, std::sqrt(r2), kernel, kgc);
@@ -136,7 +137,7 @@ struct RatePass {
     };
     auto wall_pair = [&](std::size_t j, const Vec<Dim>& dx, Real r2)
                          DAMSPH_INLINE { prm.walls.fluid_pair<UseKgc>(P, side, j, dx, r2, tools, s); };
-    for_each_neighbor_by_kind<Dim>(nb, X, kind, i, true, fluid_pair, wall_pair);
+    for_each_neighbor_batched<Dim>(nb, X, kind, i, true, fluid_pair, wall_pair);
     s.acc[vertical_axis<Dim>] -= prm.gravity;
     return s;
   }

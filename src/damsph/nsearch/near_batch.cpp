@@ -1,0 +1,147 @@
+// Built with -ffp-contract=off (CMakeLists.txt): no FMA on any target, so
+// the three builds of the kernel give the same bits.
+#include "damsph/nsearch/near_batch.hpp"
+
+#include <immintrin.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+
+namespace damsph {
+namespace {
+
+constexpr std::uint32_t block = NearBatch<2>::block;
+static_assert(NearBatch<3>::block == block && block == 32, "the hit mask is 32 bits");
+
+// dx and r2 of candidates [b, b + count) into out (count = block on the fast
+// path: a fixed trip count the compiler unrolls and vectorises), then the
+// hit mask from Mask (one compare and mask extraction per vector).
+template <int Dim, std::uint32_t (*Mask)(const Real*, Real)>
+__attribute__((always_inline)) inline std::uint32_t select_body(const Real* const* x, std::uint32_t size,
+                                                                const Vec<Dim>& p, Real r2max, std::uint32_t b,
+                                                                std::uint32_t e, NearBatch<Dim>& out) {
+  const std::uint32_t m = std::min(e - b, block);
+  Real pc[Dim];
+  const Real* __restrict xc[Dim];
+  for (int d = 0; d < Dim; ++d) {
+    pc[d] = p[d];
+    xc[d] = x[d] + b;
+  }
+  Real* __restrict r2 = out.r2;
+  Real* __restrict dx[Dim];
+  for (int d = 0; d < Dim; ++d) dx[d] = out.dx[d];
+  auto test = [&](std::uint32_t t) __attribute__((always_inline)) {
+    Real s = 0;
+    for (int d = 0; d < Dim; ++d) {
+      dx[d][t] = pc[d] - xc[d][t];
+      s += dx[d][t] * dx[d][t];
+    }
+    r2[t] = s;
+  };
+  if (size - b >= block) {
+    // A full block (candidates past e are computed, then masked off).
+    for (std::uint32_t t = 0; t < block; ++t) test(t);
+  } else {
+    // The store's last candidates: only those that exist.
+    for (std::uint32_t t = 0; t < m; ++t) test(t);
+    for (std::uint32_t t = m; t < block; ++t) r2[t] = r2max;  // no hit
+  }
+  const std::uint32_t live = m == block ? ~0u : (1u << m) - 1;
+  out.mask = Mask(r2, r2max) & live;
+  return b + m;
+}
+
+std::uint32_t mask_sse2(const Real* r2, Real r2max) {
+  const __m128d lim = _mm_set1_pd(r2max);
+  std::uint32_t mask = 0;
+  for (std::uint32_t t = 0; t < block; t += 2)
+    mask |= static_cast<std::uint32_t>(_mm_movemask_pd(_mm_cmplt_pd(_mm_load_pd(r2 + t), lim))) << t;
+  return mask;
+}
+__attribute__((target("avx2"))) std::uint32_t mask_avx2(const Real* r2, Real r2max) {
+  const __m256d lim = _mm256_set1_pd(r2max);
+  std::uint32_t mask = 0;
+  for (std::uint32_t t = 0; t < block; t += 4)
+    mask |= static_cast<std::uint32_t>(_mm256_movemask_pd(_mm256_cmp_pd(_mm256_load_pd(r2 + t), lim, _CMP_LT_OQ)))
+            << t;
+  return mask;
+}
+__attribute__((target("avx512f"))) std::uint32_t mask_avx512(const Real* r2, Real r2max) {
+  const __m512d lim = _mm512_set1_pd(r2max);
+  std::uint32_t mask = 0;
+  for (std::uint32_t t = 0; t < block; t += 8)
+    mask |= static_cast<std::uint32_t>(_mm512_cmp_pd_mask(_mm512_load_pd(r2 + t), lim, _CMP_LT_OQ)) << t;
+  return mask;
+}
+
+template <int Dim>
+std::uint32_t select_baseline(const Real* const* x, std::uint32_t size, const Vec<Dim>& p, Real r2max,
+                              std::uint32_t b, std::uint32_t e, NearBatch<Dim>& out) {
+  return select_body<Dim, mask_sse2>(x, size, p, r2max, b, e, out);
+}
+template <int Dim>
+__attribute__((target("avx2"))) std::uint32_t select_avx2(const Real* const* x, std::uint32_t size,
+                                                           const Vec<Dim>& p, Real r2max, std::uint32_t b,
+                                                           std::uint32_t e, NearBatch<Dim>& out) {
+  return select_body<Dim, mask_avx2>(x, size, p, r2max, b, e, out);
+}
+template <int Dim>
+__attribute__((target("avx512f"))) std::uint32_t select_avx512(const Real* const* x, std::uint32_t size,
+                                                               const Vec<Dim>& p, Real r2max, std::uint32_t b,
+                                                               std::uint32_t e, NearBatch<Dim>& out) {
+  return select_body<Dim, mask_avx512>(x, size, p, r2max, b, e, out);
+}
+
+enum class Target { baseline, avx2, avx512 };
+
+Target pick_target() {
+  const char* forced = std::getenv("DAMSPH_SIMD");
+  if (forced && std::strcmp(forced, "baseline") == 0) return Target::baseline;
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f")) return Target::avx512;
+  if (__builtin_cpu_supports("avx2")) return Target::avx2;
+  return Target::baseline;
+}
+
+Target current_target() {
+  static const Target t = pick_target();
+  return t;
+}
+
+template <int Dim>
+using SelectFn = std::uint32_t (*)(const Real* const*, std::uint32_t, const Vec<Dim>&, Real, std::uint32_t,
+                                   std::uint32_t, NearBatch<Dim>&);
+
+template <int Dim>
+SelectFn<Dim> pick_select() {
+  switch (current_target()) {
+    case Target::avx512: return &select_avx512<Dim>;
+    case Target::avx2: return &select_avx2<Dim>;
+    default: return &select_baseline<Dim>;
+  }
+}
+
+}  // namespace
+
+template <int Dim>
+std::uint32_t select_near(const Real* const* x, std::uint32_t size, const Vec<Dim>& p, Real r2max, std::uint32_t b,
+                          std::uint32_t e, NearBatch<Dim>& out) {
+  static const SelectFn<Dim> fn = pick_select<Dim>();
+  return fn(x, size, p, r2max, b, e, out);
+}
+
+template std::uint32_t select_near<2>(const Real* const*, std::uint32_t, const Vec<2>&, Real, std::uint32_t,
+                                      std::uint32_t, NearBatch<2>&);
+template std::uint32_t select_near<3>(const Real* const*, std::uint32_t, const Vec<3>&, Real, std::uint32_t,
+                                      std::uint32_t, NearBatch<3>&);
+
+const char* near_batch_target() {
+  switch (current_target()) {
+    case Target::avx512: return "avx512f";
+    case Target::avx2: return "avx2";
+    default: return "baseline";
+  }
+}
+
+}  // namespace damsph
