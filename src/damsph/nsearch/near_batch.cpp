@@ -110,11 +110,7 @@ Target current_target() {
 }
 
 template <int Dim>
-using SelectFn = std::uint32_t (*)(const Real* const*, std::uint32_t, const Vec<Dim>&, Real, std::uint32_t,
-                                   std::uint32_t, NearBatch<Dim>&);
-
-template <int Dim>
-SelectFn<Dim> pick_select() {
+SelectNear<Dim> pick_select() {
   switch (current_target()) {
     case Target::avx512: return &select_avx512<Dim>;
     case Target::avx2: return &select_avx2<Dim>;
@@ -125,16 +121,24 @@ SelectFn<Dim> pick_select() {
 }  // namespace
 
 template <int Dim>
+SelectNear<Dim> near_selector() {
+  static const SelectNear<Dim> fn = pick_select<Dim>();
+  return fn;
+}
+
+template <int Dim>
 std::uint32_t select_near(const Real* const* x, std::uint32_t size, const Vec<Dim>& p, Real r2max, std::uint32_t b,
                           std::uint32_t e, NearBatch<Dim>& out) {
-  static const SelectFn<Dim> fn = pick_select<Dim>();
-  return fn(x, size, p, r2max, b, e, out);
+  return near_selector<Dim>()(x, size, p, r2max, b, e, out);
 }
 
 template std::uint32_t select_near<2>(const Real* const*, std::uint32_t, const Vec<2>&, Real, std::uint32_t,
                                       std::uint32_t, NearBatch<2>&);
 template std::uint32_t select_near<3>(const Real* const*, std::uint32_t, const Vec<3>&, Real, std::uint32_t,
                                       std::uint32_t, NearBatch<3>&);
+
+template SelectNear<2> near_selector<2>();
+template SelectNear<3> near_selector<3>();
 
 const char* near_batch_target() {
   switch (current_target()) {

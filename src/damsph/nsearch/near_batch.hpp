@@ -36,6 +36,14 @@ template <int Dim>
 std::uint32_t select_near(const Real* const* x, std::uint32_t size, const Vec<Dim>& p, Real r2max, std::uint32_t b,
                           std::uint32_t e, NearBatch<Dim>& out);
 
+// select_near's build for this CPU, for a caller that makes many calls (the
+// pair loop fetches it once per particle, not once per cell row).
+template <int Dim>
+using SelectNear = std::uint32_t (*)(const Real* const*, std::uint32_t, const Vec<Dim>&, Real, std::uint32_t,
+                                     std::uint32_t, NearBatch<Dim>&);
+template <int Dim>
+SelectNear<Dim> near_selector();
+
 // The instruction set the selection kernel runs with: "avx512f", "avx2" or
 // "baseline".
 const char* near_batch_target();
@@ -65,10 +73,11 @@ DAMSPH_INLINE inline void for_each_neighbor_batched(const Neighbors& nb, const P
     const Real r2max = nb.radius() * nb.radius();
     const auto size = static_cast<std::uint32_t>(x[0].size());
     NearBatch<Dim> batch;
+    const SelectNear<Dim> select = near_selector<Dim>();
     auto range = [&](std::uint32_t b, std::uint32_t e, auto& f) DAMSPH_INLINE {
       while (b < e) {
         const std::uint32_t b0 = b;
-        b = select_near<Dim>(xs, size, p, r2max, b, e, batch);
+        b = select(xs, size, p, r2max, b, e, batch);
         for (std::uint32_t mask = batch.mask; mask != 0; mask &= mask - 1) {
           const auto t = static_cast<std::uint32_t>(__builtin_ctz(mask));
           const std::size_t j = b0 + t;
