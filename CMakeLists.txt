@@ -44,6 +44,7 @@ add_library(damsph_core
   src/damsph/io/files.cpp
   src/damsph/io/json.cpp
   src/damsph/io/vtu.cpp
+  src/damsph/nsearch/near_batch.cpp
   src/damsph/output/water_level.cpp
   src/damsph/output/writers.cpp
   src/damsph/parallel/ranks.cpp
@@ -78,6 +79,9 @@ if(DAMSPH_MPI)
     INCLUDE_DIRECTORIES "$<TARGET_PROPERTY:MPI::MPI_CXX,INTERFACE_INCLUDE_DIRECTORIES>"
     COMPILE_OPTIONS "$<TARGET_PROPERTY:MPI::MPI_CXX,INTERFACE_COMPILE_OPTIONS>")
 endif()
+# The neighbour-selection kernel is compiled for SSE2, AVX2 and AVX-512 and
+# picked at run time; without FMA contraction every clone gives the same bits.
+set_source_files_properties(src/damsph/nsearch/near_batch.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 if(DAMSPH_NATIVE)
   target_compile_options(damsph_core PUBLIC -march=native)
 endif()
