@@ -370,9 +370,9 @@ int main(int argc, char** argv) try {
   }
   CLI::App app{"damsph: weakly-compressible SPH for dam-break floods and the forces on structures"};
   // The version, and where this binary takes its scripts and shipped cases from.
-  app.set_version_flag("--version", fmt::format("{}\ntools: {}\ncases: {}\nsimd: {}", damsph::version_text(),
-                                                tools_dir().string(), resource_dir("cases").string(),
-                                                damsph::near_batch_target()));
+  app.set_version_flag("--version",
+                       fmt::format("{}\ntools: {}\ncases: {}\nsimd: {}", damsph::version_text(), tools_dir().string(),
+                                   resource_dir("cases").string(), damsph::near_batch_target()));
   app.require_subcommand(1);
   Args args;
   add_commands(app, args);

@@ -46,7 +46,8 @@ Result sh(const std::string& script) {
 #define SKIP_WITHOUT_MPI() \
   if (!damsph::mpi_built()) GTEST_SKIP() << "built without MPI (DAMSPH_MPI=OFF)"
 
-// Summary figures but those of the wall clock, threads, ranks and checkpoint.
+// Summary figures but those of the wall clock, the memory measured
+// (bytes_per_particle: the process's peak RSS), threads, ranks and checkpoint.
 std::map<std::string, std::string> figures(const fs::path& run) {
   std::map<std::string, std::string> m;
   std::istringstream in(read(run / "summary.json"));
@@ -55,7 +56,8 @@ std::map<std::string, std::string> figures(const fs::path& run) {
     if (q == std::string::npos) continue;
     const auto key = line.substr(line.find('"') + 1, q - line.find('"') - 1);
     if (key == "wall_seconds" || key.find("per_second") != std::string::npos || key == "heartbeat" ||
-        key == "checkpoint" || key == "threads" || key == "ranks" || key == "rate_exchange_seconds")
+        key == "checkpoint" || key == "threads" || key == "ranks" || key == "rate_exchange_seconds" ||
+        key == "bytes_per_particle")
       continue;
     m[key] = line.substr(q + 3);
   }

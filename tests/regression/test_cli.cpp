@@ -439,8 +439,7 @@ TEST(Cli, DispatchedAndBaselineSimdGiveTheSameBytes) {
     std::map<std::string, std::string> out[2];
     for (int forced_baseline = 0; forced_baseline < 2; ++forced_baseline) {
       const auto o = dir / (std::string(name) + (forced_baseline ? "_baseline" : "_dispatched"));
-      const auto r = run("run " + file.string() + " --out " + o.string() +
-                             " --quiet --threads 2 --set time.end=0.05",
+      const auto r = run("run " + file.string() + " --out " + o.string() + " --quiet --threads 2 --set time.end=0.05",
                          forced_baseline ? "DAMSPH_SIMD=baseline" : "");
       ASSERT_EQ(r.code, 0) << r.output;
       out[forced_baseline] = files_under(o / "frames");  // Float64 fields (checkpoints hold wall times)

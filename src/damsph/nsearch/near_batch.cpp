@@ -63,8 +63,7 @@ __attribute__((target("avx2"))) std::uint32_t mask_avx2(const Real* r2, Real r2m
   const __m256d lim = _mm256_set1_pd(r2max);
   std::uint32_t mask = 0;
   for (std::uint32_t t = 0; t < block; t += 4)
-    mask |= static_cast<std::uint32_t>(_mm256_movemask_pd(_mm256_cmp_pd(_mm256_load_pd(r2 + t), lim, _CMP_LT_OQ)))
-            << t;
+    mask |= static_cast<std::uint32_t>(_mm256_movemask_pd(_mm256_cmp_pd(_mm256_load_pd(r2 + t), lim, _CMP_LT_OQ))) << t;
   return mask;
 }
 __attribute__((target("avx512f"))) std::uint32_t mask_avx512(const Real* r2, Real r2max) {
@@ -76,14 +75,14 @@ __attribute__((target("avx512f"))) std::uint32_t mask_avx512(const Real* r2, Rea
 }
 
 template <int Dim>
-std::uint32_t select_baseline(const Real* const* x, std::uint32_t size, const Vec<Dim>& p, Real r2max,
-                              std::uint32_t b, std::uint32_t e, NearBatch<Dim>& out) {
+std::uint32_t select_baseline(const Real* const* x, std::uint32_t size, const Vec<Dim>& p, Real r2max, std::uint32_t b,
+                              std::uint32_t e, NearBatch<Dim>& out) {
   return select_body<Dim, mask_sse2>(x, size, p, r2max, b, e, out);
 }
 template <int Dim>
-__attribute__((target("avx2"))) std::uint32_t select_avx2(const Real* const* x, std::uint32_t size,
-                                                           const Vec<Dim>& p, Real r2max, std::uint32_t b,
-                                                           std::uint32_t e, NearBatch<Dim>& out) {
+__attribute__((target("avx2"))) std::uint32_t select_avx2(const Real* const* x, std::uint32_t size, const Vec<Dim>& p,
+                                                          Real r2max, std::uint32_t b, std::uint32_t e,
+                                                          NearBatch<Dim>& out) {
   return select_body<Dim, mask_avx2>(x, size, p, r2max, b, e, out);
 }
 template <int Dim>
