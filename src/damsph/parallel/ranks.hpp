@@ -43,7 +43,7 @@ bool mpi_built();
 class MpiSession {
  public:
   MpiSession(int& argc, char**& argv);
-  ~MpiSession();
+  ~MpiSession();  // NOLINT(performance-trivially-destructible): it finalises MPI in the MPI build
   MpiSession(const MpiSession&) = delete;
   MpiSession& operator=(const MpiSession&) = delete;
 };
