@@ -1,9 +1,14 @@
-// Helpers shared by the tests: temporary case files and repository paths.
+// Helpers shared by the tests: temporary case files, repository paths, files
+// read whole and shell command lines.
 #pragma once
 
+#include <sys/wait.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include "damsph/case/case_config.hpp"
@@ -22,6 +27,32 @@ inline std::filesystem::path temp_dir(const std::string& name) {
 inline std::filesystem::path write_text(const std::filesystem::path& p, const std::string& text) {
   std::ofstream(p) << text;
   return p;
+}
+
+// A file's bytes ("" when it cannot be read).
+inline std::string read_text(const std::filesystem::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+struct ShellResult {
+  int code;  // the exit status, -1 when the shell did not exit normally
+  std::string output;
+};
+
+// Runs `script` in sh after the variable assignments `env` (e.g. "D='...'"),
+// with the whole script's stdout and stderr captured, background jobs
+// included.
+inline ShellResult shell(const std::string& env, const std::string& script) {
+  const auto log =
+      std::filesystem::temp_directory_path() / ("damsph_sh_" + std::to_string(std::random_device{}()) + ".txt");
+  const std::string cmd = env + "; { " + script + "; } > " + log.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  auto out = read_text(log);
+  std::filesystem::remove(log);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
 inline CaseConfig case_from_text(const std::string& text, const std::vector<std::string>& sets = {}) {

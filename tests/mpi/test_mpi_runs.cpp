@@ -18,29 +18,15 @@
 namespace fs = std::filesystem;
 
 namespace {
-struct Result {
-  int code;
-  std::string output;
-};
-
-std::string read(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using damsph::test::read_text;
+using Result = damsph::test::ShellResult;
 
 // Runs a shell command line; $D is damsph, $M mpirun (root allowed, more
 // ranks than cores allowed, no core binding: a rank's threads may spread).
 Result sh(const std::string& script) {
-  const auto log = fs::temp_directory_path() / ("damsph_mpi_" + std::to_string(std::rand()) + ".txt");
-  const std::string cmd = "D='" + std::string(DAMSPH_EXE) + "'; M='" + std::string(DAMSPH_MPIEXEC) +
-                          " --oversubscribe --allow-run-as-root --bind-to none'; { " + script + "; } > " +
-                          log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  const auto out = read(log);
-  fs::remove(log);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return damsph::test::shell("D='" + std::string(DAMSPH_EXE) + "'; M='" + std::string(DAMSPH_MPIEXEC) +
+                                 " --oversubscribe --allow-run-as-root --bind-to none'",
+                             script);
 }
 
 #define SKIP_WITHOUT_MPI() \
@@ -50,7 +36,7 @@ Result sh(const std::string& script) {
 // (bytes_per_particle: the process's peak RSS), threads, ranks and checkpoint.
 std::map<std::string, std::string> figures(const fs::path& run) {
   std::map<std::string, std::string> m;
-  std::istringstream in(read(run / "summary.json"));
+  std::istringstream in(read_text(run / "summary.json"));
   for (std::string line; std::getline(in, line);) {
     const auto q = line.find("\": ");
     if (q == std::string::npos) continue;
@@ -74,7 +60,7 @@ void expect_same_outputs(const fs::path& a, const fs::path& b, std::size_t min_f
     const auto name = rel.string();
     if (name == "damsph.log" || name == "summary.json" || name.rfind("checkpoints", 0) == 0) continue;
     ASSERT_TRUE(fs::exists(b / rel)) << name << " missing in " << b;
-    EXPECT_TRUE(read(e.path()) == read(b / rel)) << name << " differs in " << b;
+    EXPECT_TRUE(read_text(e.path()) == read_text(b / rel)) << name << " differs in " << b;
     ++n;
   }
   for (const auto& e : fs::recursive_directory_iterator(b)) {
@@ -96,7 +82,7 @@ void expect_rank_counts_agree(const std::string& name, const std::string& text, 
   const auto plain = dir / "plain";
   auto res = sh("$D run " + file.string() + " --out " + plain.string() + " --quiet --threads 1" + sets);
   ASSERT_EQ(res.code, 0) << res.output;
-  const auto summary = read(plain / "summary.json");
+  const auto summary = read_text(plain / "summary.json");
   ASSERT_EQ(damsph::summary_field(summary, "status"), "completed");
   ASSERT_GE(std::stol(damsph::summary_field(summary, "steps")), 100) << "a few hundred steps";
   for (const int n : counts) {
@@ -105,7 +91,7 @@ void expect_rank_counts_agree(const std::string& name, const std::string& text, 
              " --quiet --threads 1" + sets);
     ASSERT_EQ(res.code, 0) << n << " ranks: " << res.output;
     EXPECT_TRUE(res.output.empty()) << n << " ranks, --quiet: " << res.output;
-    EXPECT_EQ(damsph::summary_field(read(out / "summary.json"), "ranks"), std::to_string(n));
+    EXPECT_EQ(damsph::summary_field(read_text(out / "summary.json"), "ranks"), std::to_string(n));
     expect_same_outputs(plain, out, min_files);
   }
   fs::remove_all(dir);
@@ -188,7 +174,7 @@ TEST(MpiRanks, TwoRanksOfTwoThreadsSameBits) {
   ASSERT_EQ(res.code, 0) << res.output;
   res = sh("$M -np 2 $D run " + file.string() + " --out " + (dir / "np2t2").string() + " --threads 2" + sets);
   ASSERT_EQ(res.code, 0) << res.output;
-  EXPECT_EQ(damsph::summary_field(read(dir / "np2t2" / "summary.json"), "threads"), "2");
+  EXPECT_EQ(damsph::summary_field(read_text(dir / "np2t2" / "summary.json"), "threads"), "2");
   expect_same_outputs(dir / "plain", dir / "np2t2", 15);
   fs::remove_all(dir);
 }
@@ -205,11 +191,11 @@ TEST(MpiRanks, StoppedOnTwoRanksResumedOnThreeSameBits) {
   const auto cut = dir / "cut";
   res = sh("$M -np 2 $D run " + file.string() + " --out " + cut.string() + sets + " --set time.max_steps=90");
   ASSERT_EQ(res.code, 0) << res.output;
-  EXPECT_EQ(damsph::summary_field(read(cut / "summary.json"), "status"), "stopped");
+  EXPECT_EQ(damsph::summary_field(read_text(cut / "summary.json"), "status"), "stopped");
   res = sh("$M -np 3 $D resume " + cut.string() + " --quiet --threads 1 --set time.max_steps=0");
   ASSERT_EQ(res.code, 0) << res.output;
-  EXPECT_EQ(damsph::summary_field(read(cut / "summary.json"), "status"), "completed");
-  EXPECT_EQ(damsph::summary_field(read(cut / "summary.json"), "ranks"), "3");
+  EXPECT_EQ(damsph::summary_field(read_text(cut / "summary.json"), "status"), "completed");
+  EXPECT_EQ(damsph::summary_field(read_text(cut / "summary.json"), "ranks"), "3");
   expect_same_outputs(dir / "plain", cut, 15);
   fs::remove_all(dir);
 }
@@ -226,7 +212,7 @@ TEST(MpiRanks, TerminatedOnTwoRanksStopsTogetherAndResumesOnOne) {
   auto res = sh("$M -np 2 $D run " + file.string() + " --out " + t.string() + sets +
                 " --set time.end=100 & p=$!; while ! test -s " + t.string() +
                 "/forces.csv; do sleep 0.01; done; sleep 0.2; kill -TERM $p; wait $p; echo exit $?");
-  const auto summary = read(t / "summary.json");
+  const auto summary = read_text(t / "summary.json");
   ASSERT_EQ(damsph::summary_field(summary, "status"), "interrupted") << res.output;
   EXPECT_EQ(damsph::summary_field(summary, "reason").rfind("signal 15", 0), 0u) << summary;
   ASSERT_FALSE(damsph::summary_field(summary, "checkpoint").empty());

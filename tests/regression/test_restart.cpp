@@ -17,27 +17,11 @@
 namespace fs = std::filesystem;
 
 namespace {
-struct Result {
-  int code;
-  std::string output;
-};
-
-std::string read(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using damsph::test::read_text;
+using Result = damsph::test::ShellResult;
 
 // Runs a shell command line; the damsph executable is $D.
-Result sh(const std::string& script) {
-  const auto log = fs::temp_directory_path() / ("damsph_restart_" + std::to_string(std::rand()) + ".txt");
-  const std::string cmd = "D='" + std::string(DAMSPH_EXE) + "'; " + script + " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  const auto out = read(log);
-  fs::remove(log);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+Result sh(const std::string& script) { return damsph::test::shell("D='" + std::string(DAMSPH_EXE) + "'", script); }
 
 // A gate lifting and (with dynamic walls: the others do not carry floating
 // bodies yet) a block floating downstream, with every output. [output] comes
@@ -69,7 +53,7 @@ profile_times = [0.01, 0.03, 0.05]
 // Summary figures but those of the wall clock, the thread count and the checkpoint.
 std::map<std::string, std::string> figures(const fs::path& run) {
   std::map<std::string, std::string> m;
-  std::istringstream in(read(run / "summary.json"));
+  std::istringstream in(read_text(run / "summary.json"));
   for (std::string line; std::getline(in, line);) {
     const auto q = line.find("\": ");
     if (q == std::string::npos) continue;
@@ -92,7 +76,7 @@ void expect_same_outputs(const fs::path& a, const fs::path& b) {
     const auto name = rel.string();
     if (name == "damsph.log" || name == "summary.json" || name.rfind("checkpoints", 0) == 0) continue;
     ASSERT_TRUE(fs::exists(b / rel)) << name << " missing after the restart";
-    EXPECT_TRUE(read(e.path()) == read(b / rel)) << name << " differs after the restart";
+    EXPECT_TRUE(read_text(e.path()) == read_text(b / rel)) << name << " differs after the restart";
     ++n;
   }
   for (const auto& e : fs::recursive_directory_iterator(b)) {
@@ -116,7 +100,7 @@ Runs uninterrupted(const std::string& name, const std::string& text, const std::
   r.full = r.dir / "full";
   const auto res = sh("$D run " + r.case_file.string() + " --out " + r.full.string() + " --quiet --threads 1" + sets);
   EXPECT_EQ(res.code, 0) << res.output;
-  EXPECT_EQ(damsph::summary_field(read(r.full / "summary.json"), "status"), "completed");
+  EXPECT_EQ(damsph::summary_field(read_text(r.full / "summary.json"), "status"), "completed");
   return r;
 }
 
@@ -128,13 +112,13 @@ void cut_twice_and_resume(const std::string& integrator, const std::string& wall
   auto res = sh("$D run " + r.case_file.string() + " --out " + cut.string() +
                 " --quiet --threads 1 --set time.max_steps=37" + sets);
   ASSERT_EQ(res.code, 0) << res.output;
-  EXPECT_EQ(damsph::summary_field(read(cut / "summary.json"), "status"), "stopped");
+  EXPECT_EQ(damsph::summary_field(read_text(cut / "summary.json"), "status"), "stopped");
   res = sh("$D resume " + cut.string() + " --quiet --threads 1 --set time.max_steps=151");
   ASSERT_EQ(res.code, 0) << res.output;
-  EXPECT_EQ(damsph::summary_field(read(cut / "summary.json"), "steps"), "151");
+  EXPECT_EQ(damsph::summary_field(read_text(cut / "summary.json"), "steps"), "151");
   res = sh("$D resume " + cut.string() + " --quiet --threads 1 --set time.max_steps=0");
   ASSERT_EQ(res.code, 0) << res.output;
-  EXPECT_EQ(damsph::summary_field(read(cut / "summary.json"), "status"), "completed");
+  EXPECT_EQ(damsph::summary_field(read_text(cut / "summary.json"), "status"), "completed");
   expect_same_outputs(r.full, cut);
 }
 }  // namespace
@@ -172,8 +156,8 @@ TEST(Restart, KilledRunResumedOnAnotherThreadCountGivesTheSameBits) {
                 "/checkpoints/*.ckpt >/dev/null 2>&1; do sleep 0.01; done; "
                 "sleep 0.05; kill -KILL $p; wait $p; echo killed $?");
   ASSERT_NE(res.output.find("killed 137"), std::string::npos) << res.output;
-  EXPECT_EQ(damsph::summary_field(read(k / "summary.json"), "status"), "running");  // a dead run
-  EXPECT_FALSE(damsph::summary_field(read(k / "summary.json"), "heartbeat").empty());
+  EXPECT_EQ(damsph::summary_field(read_text(k / "summary.json"), "status"), "running");  // a dead run
+  EXPECT_FALSE(damsph::summary_field(read_text(k / "summary.json"), "heartbeat").empty());
   // The killed run was extended to 100 s; resuming at the case's end time
   // brings it back to the uninterrupted run.
   res = sh("$D resume " + k.string() + " --quiet --threads 1 --set time.end=0.15");
@@ -193,7 +177,7 @@ TEST(Restart, TerminatedRunCheckpointsAndResumes) {
                 "/forces.csv; do sleep 0.01; done; "
                 "sleep 0.03; kill -TERM $p; wait $p; echo exit $?");
   ASSERT_NE(res.output.find("exit 143"), std::string::npos) << res.output;
-  const auto summary = read(t / "summary.json");
+  const auto summary = read_text(t / "summary.json");
   EXPECT_EQ(damsph::summary_field(summary, "status"), "interrupted");
   EXPECT_FALSE(damsph::summary_field(summary, "checkpoint").empty());
   res = sh("$D resume " + t.string() + " --quiet --threads 1 --set time.end=0.06");
@@ -207,14 +191,14 @@ TEST(Restart, ChangedCaseOrOtherKeysAreRefusedAndNothingIsWritten) {
   const auto run = dir / "run";
   auto res = sh("$D run " + cf.string() + " --out " + run.string() + " --quiet --threads 1 --set time.max_steps=20");
   ASSERT_EQ(res.code, 0) << res.output;
-  const auto series = read(run / "series.csv");
+  const auto series = read_text(run / "series.csv");
   // Only the end time may change.
   res = sh("$D resume " + run.string() + " --quiet --set time.cfl=0.1");
   EXPECT_EQ(res.code, 2) << res.output;
   EXPECT_NE(res.output.find("time.cfl"), std::string::npos) << res.output;
   // An edited case.toml no longer matches the checkpoint.
   fs::copy_file(run / "case.toml", run / "case.toml.orig");
-  auto text = read(run / "case.toml");
+  auto text = read_text(run / "case.toml");
   const auto at = text.find("cfl = ");
   ASSERT_NE(at, std::string::npos);
   text.replace(at, text.find('\n', at) - at, "cfl = 0.1");
@@ -222,14 +206,14 @@ TEST(Restart, ChangedCaseOrOtherKeysAreRefusedAndNothingIsWritten) {
   res = sh("$D resume " + run.string() + " --quiet");
   EXPECT_EQ(res.code, 2) << res.output;
   EXPECT_NE(res.output.find("changed since checkpoint"), std::string::npos) << res.output;
-  EXPECT_EQ(read(run / "series.csv"), series) << "a refused resume wrote output";
+  EXPECT_EQ(read_text(run / "series.csv"), series) << "a refused resume wrote output";
   // A frame the checkpoint lists is gone: the series would name a missing file.
   fs::copy_file(run / "case.toml.orig", run / "case.toml", fs::copy_options::overwrite_existing);
   fs::remove(run / "frames/walls_00000.vtu");
   res = sh("$D resume " + run.string() + " --quiet");
   EXPECT_EQ(res.code, 2) << res.output;
   EXPECT_NE(res.output.find("walls_00000.vtu' is missing"), std::string::npos) << res.output;
-  EXPECT_EQ(read(run / "series.csv"), series) << "a refused resume wrote output";
+  EXPECT_EQ(read_text(run / "series.csv"), series) << "a refused resume wrote output";
   // No checkpoint at all.
   fs::remove_all(run / "checkpoints");
   res = sh("$D resume " + run.string() + " --quiet");
@@ -256,11 +240,11 @@ TEST_P(OutputSettings, GiveTheSameSolution) {
   const auto c =
       run("c", "--set output.frames=false --set output.force_interval=0.01 --set output.probe_interval=0.02");
   for (const auto& key : {"steps", "force_evaluations", "simulated_time", "relative_mass_change"}) {
-    EXPECT_EQ(damsph::summary_field(read(a / "summary.json"), key),
-              damsph::summary_field(read(b / "summary.json"), key))
+    EXPECT_EQ(damsph::summary_field(read_text(a / "summary.json"), key),
+              damsph::summary_field(read_text(b / "summary.json"), key))
         << key;
-    EXPECT_EQ(damsph::summary_field(read(a / "summary.json"), key),
-              damsph::summary_field(read(c / "summary.json"), key))
+    EXPECT_EQ(damsph::summary_field(read_text(a / "summary.json"), key),
+              damsph::summary_field(read_text(c / "summary.json"), key))
         << key;
   }
   // The final frame (a: frame 5 at 0.05 s; b: frame 2 at 0.05 s) bit for bit.
@@ -268,12 +252,12 @@ TEST_P(OutputSettings, GiveTheSameSolution) {
     const auto fa = a / "frames" / (std::string(part) + "_00005.vtu");
     const auto fb = b / "frames" / (std::string(part) + "_00002.vtu");
     ASSERT_TRUE(fs::exists(fa) && fs::exists(fb)) << part;
-    EXPECT_TRUE(read(fa) == read(fb)) << "final " << part << " frames differ";
+    EXPECT_TRUE(read_text(fa) == read_text(fb)) << "final " << part << " frames differ";
   }
   EXPECT_TRUE(fs::is_empty(c / "frames"));
   // The last series row (written at the end time by each run).
   auto last_row = [](const fs::path& folder) {
-    auto text = read(folder / "series.csv");
+    auto text = read_text(folder / "series.csv");
     text.pop_back();
     return text.substr(text.rfind('\n') + 1);
   };
