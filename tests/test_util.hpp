@@ -2,14 +2,18 @@
 // read whole and shell command lines.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "damsph/case/case_config.hpp"
 
@@ -53,6 +57,49 @@ inline ShellResult shell(const std::string& env, const std::string& script) {
   auto out = read_text(log);
   std::filesystem::remove(log);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+// summary.json's figures by key, but those of the wall clock, the memory
+// measured (bytes_per_particle: the process's peak RSS), the thread count,
+// the checkpoint and the keys in `also_skip`.
+inline std::map<std::string, std::string> summary_figures(const std::filesystem::path& run,
+                                                          const std::vector<std::string>& also_skip = {}) {
+  std::map<std::string, std::string> m;
+  std::istringstream in(read_text(run / "summary.json"));
+  for (std::string line; std::getline(in, line);) {
+    const auto q = line.find("\": ");
+    if (q == std::string::npos) continue;
+    const auto key = line.substr(line.find('"') + 1, q - line.find('"') - 1);
+    if (key == "wall_seconds" || key.find("per_second") != std::string::npos || key == "heartbeat" ||
+        key == "checkpoint" || key == "threads" || key == "bytes_per_particle" ||
+        std::find(also_skip.begin(), also_skip.end(), key) != also_skip.end())
+      continue;
+    m[key] = line.substr(q + 3);
+  }
+  return m;
+}
+
+// The same output files in both run folders, byte for byte (the log, the
+// summary and the checkpoints aside); returns how many were compared.
+inline std::size_t expect_same_files(const std::filesystem::path& a, const std::filesystem::path& b) {
+  namespace fs = std::filesystem;
+  std::size_t n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(a)) {
+    if (!e.is_regular_file()) continue;
+    const auto rel = fs::relative(e.path(), a);
+    const auto name = rel.string();
+    if (name == "damsph.log" || name == "summary.json" || name.rfind("checkpoints", 0) == 0) continue;
+    EXPECT_TRUE(fs::exists(b / rel)) << name << " missing in " << b;
+    EXPECT_TRUE(read_text(e.path()) == read_text(b / rel)) << name << " differs in " << b;
+    ++n;
+  }
+  for (const auto& e : fs::recursive_directory_iterator(b)) {
+    const auto rel = fs::relative(e.path(), b);
+    if (e.is_regular_file() && rel.string().rfind("checkpoints", 0) != 0) {
+      EXPECT_TRUE(fs::exists(a / rel)) << rel << " only in " << b;
+    }
+  }
+  return n;
 }
 
 inline CaseConfig case_from_text(const std::string& text, const std::vector<std::string>& sets = {}) {

@@ -32,45 +32,13 @@ Result sh(const std::string& script) {
 #define SKIP_WITHOUT_MPI() \
   if (!damsph::mpi_built()) GTEST_SKIP() << "built without MPI (DAMSPH_MPI=OFF)"
 
-// Summary figures but those of the wall clock, the memory measured
-// (bytes_per_particle: the process's peak RSS), threads, ranks and checkpoint.
-std::map<std::string, std::string> figures(const fs::path& run) {
-  std::map<std::string, std::string> m;
-  std::istringstream in(read_text(run / "summary.json"));
-  for (std::string line; std::getline(in, line);) {
-    const auto q = line.find("\": ");
-    if (q == std::string::npos) continue;
-    const auto key = line.substr(line.find('"') + 1, q - line.find('"') - 1);
-    if (key == "wall_seconds" || key.find("per_second") != std::string::npos || key == "heartbeat" ||
-        key == "checkpoint" || key == "threads" || key == "ranks" || key == "rate_exchange_seconds" ||
-        key == "bytes_per_particle")
-      continue;
-    m[key] = line.substr(q + 3);
-  }
-  return m;
-}
-
-// The same files in both folders, byte for byte (the log, the summary's
-// clock figures and the checkpoints aside); at least `min_files` compared.
+// The same files in both folders, byte for byte (the log, the summary and
+// the checkpoints aside), at least `min_files` of them, and the same summary
+// figures (the ranks and the exchange's clock time aside).
 void expect_same_outputs(const fs::path& a, const fs::path& b, std::size_t min_files) {
-  std::size_t n = 0;
-  for (const auto& e : fs::recursive_directory_iterator(a)) {
-    if (!e.is_regular_file()) continue;
-    const auto rel = fs::relative(e.path(), a);
-    const auto name = rel.string();
-    if (name == "damsph.log" || name == "summary.json" || name.rfind("checkpoints", 0) == 0) continue;
-    ASSERT_TRUE(fs::exists(b / rel)) << name << " missing in " << b;
-    EXPECT_TRUE(read_text(e.path()) == read_text(b / rel)) << name << " differs in " << b;
-    ++n;
-  }
-  for (const auto& e : fs::recursive_directory_iterator(b)) {
-    const auto rel = fs::relative(e.path(), b);
-    if (e.is_regular_file() && rel.string().rfind("checkpoints", 0) != 0) {
-      EXPECT_TRUE(fs::exists(a / rel)) << rel << " only in " << b;
-    }
-  }
-  EXPECT_GE(n, min_files);
-  EXPECT_EQ(figures(a), figures(b));
+  EXPECT_GE(damsph::test::expect_same_files(a, b), min_files);
+  EXPECT_EQ(damsph::test::summary_figures(a, {"ranks", "rate_exchange_seconds"}),
+            damsph::test::summary_figures(b, {"ranks", "rate_exchange_seconds"}));
 }
 
 // The plain run (no mpirun), then the same case on each rank count; every

@@ -50,44 +50,12 @@ profile_times = [0.01, 0.03, 0.05]
 )");
 }
 
-// Summary figures but those of the wall clock, the thread count and the checkpoint.
-std::map<std::string, std::string> figures(const fs::path& run) {
-  std::map<std::string, std::string> m;
-  std::istringstream in(read_text(run / "summary.json"));
-  for (std::string line; std::getline(in, line);) {
-    const auto q = line.find("\": ");
-    if (q == std::string::npos) continue;
-    const auto key = line.substr(line.find('"') + 1, q - line.find('"') - 1);
-    if (key == "wall_seconds" || key.find("per_second") != std::string::npos || key == "heartbeat" ||
-        key == "checkpoint" || key == "threads" || key == "bytes_per_particle")
-      continue;
-    m[key] = line.substr(q + 3);
-  }
-  return m;
-}
-
 // Every output file of `b` equals `a`'s byte for byte (logs, summaries and
-// checkpoints aside), and the same files exist.
+// checkpoints aside), the same files exist, and the summaries' figures agree.
 void expect_same_outputs(const fs::path& a, const fs::path& b) {
-  std::size_t n = 0;
-  for (const auto& e : fs::recursive_directory_iterator(a)) {
-    if (!e.is_regular_file()) continue;
-    const auto rel = fs::relative(e.path(), a);
-    const auto name = rel.string();
-    if (name == "damsph.log" || name == "summary.json" || name.rfind("checkpoints", 0) == 0) continue;
-    ASSERT_TRUE(fs::exists(b / rel)) << name << " missing after the restart";
-    EXPECT_TRUE(read_text(e.path()) == read_text(b / rel)) << name << " differs after the restart";
-    ++n;
-  }
-  for (const auto& e : fs::recursive_directory_iterator(b)) {
-    const auto rel = fs::relative(e.path(), b);
-    if (e.is_regular_file() && rel.string().rfind("checkpoints", 0) != 0) {
-      EXPECT_TRUE(fs::exists(a / rel)) << rel << " only in the restarted run";
-    }
-  }
-  EXPECT_GE(n, 14u);  // 7 frames (fluid and walls files), pvd, 7 CSVs, 3 profiles, case.toml
+  EXPECT_GE(damsph::test::expect_same_files(a, b), 14u);  // 7 frames (fluid and walls), pvd, 7 CSVs, 3 profiles, case
   EXPECT_TRUE(fs::exists(a / "sensors.csv") && fs::exists(a / "sensors_filtered.csv"));
-  EXPECT_EQ(figures(a), figures(b));
+  EXPECT_EQ(damsph::test::summary_figures(a), damsph::test::summary_figures(b));
 }
 
 struct Runs {
