@@ -71,8 +71,8 @@ inline std::map<std::string, std::string> summary_figures(const std::filesystem:
     if (q == std::string::npos) continue;
     const auto key = line.substr(line.find('"') + 1, q - line.find('"') - 1);
     if (key == "wall_seconds" || key.find("per_second") != std::string::npos || key == "heartbeat" ||
-        key == "checkpoint" || key == "threads" || key == "bytes_per_particle" ||
-        std::find(also_skip.begin(), also_skip.end(), key) != also_skip.end())
+        key == "step_seconds" || key == "step_ns_per_particle" || key == "checkpoint" || key == "threads" ||
+        key == "bytes_per_particle" || std::find(also_skip.begin(), also_skip.end(), key) != also_skip.end())
       continue;
     m[key] = line.substr(q + 3);
   }

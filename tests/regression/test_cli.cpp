@@ -137,6 +137,8 @@ TEST(Cli, SummaryHoldsEveryFigureAsJson) {
                                       "threads",
                                       "ranks",
                                       "rate_exchange_seconds",
+                                      "step_seconds",
+                                      "step_ns_per_particle",
                                       "particle_steps_per_second",
                                       "particle_force_evaluations_per_second",
                                       "bytes_per_particle",
@@ -164,6 +166,10 @@ TEST(Cli, SummaryHoldsEveryFigureAsJson) {
   EXPECT_EQ(j["threads"], 1);
   EXPECT_EQ(j["ranks"], 1);  // no mpirun
   EXPECT_EQ(j["rate_exchange_seconds"], 0);
+  // The steps' own time: some, and less than the whole run's.
+  EXPECT_GT(j["step_seconds"].get<double>(), 0);
+  EXPECT_LT(j["step_seconds"].get<double>(), j["wall_seconds"].get<double>());
+  EXPECT_GT(j["step_ns_per_particle"].get<double>(), 0);
   EXPECT_EQ(j["end_time"].get<double>(), 0.02);
   const auto steps = j["steps"].get<long>();
   EXPECT_GT(steps, 0);

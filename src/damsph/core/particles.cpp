@@ -1,6 +1,7 @@
 #include "damsph/core/particles.hpp"
 
 #include <algorithm>
+#include <functional>
 
 #include "damsph/core/check.hpp"
 
@@ -31,11 +32,10 @@ namespace {
 // The permutation may be shorter than the arrays: that is how particles are
 // removed (perm lists the survivors).
 template <class T>
-void permute(std::vector<T>& a, std::span<const std::uint32_t> perm, std::vector<T>& scratch) {
+void permute(std::vector<T>& a, std::span<const std::uint32_t> perm, std::vector<T>& scratch,
+             const ThreadRanges& split) {
   scratch.resize(perm.size());
-  const std::size_t n = perm.size();
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) scratch[i] = a[perm[i]];
+  for_each_in_ranges(split, perm.size(), [&](std::size_t i) { scratch[i] = a[perm[i]]; });
   a.swap(scratch);
 }
 
@@ -79,7 +79,9 @@ std::vector<Real>* FieldRegistry::scratch_for(std::size_t) {
 }
 
 void FieldRegistry::apply_permutation(std::span<const std::uint32_t> perm, bool keep_step_state,
-                                      std::vector<std::uint32_t>* u32_scratch) {
+                                      std::vector<std::uint32_t>* u32_scratch, const ThreadRanges* split) {
+  const ThreadRanges equal;
+  const ThreadRanges& ranges = split ? *split : equal;
   std::vector<Real>* scratch = scratch_for(perm.size());
   std::vector<std::uint32_t>& s32 = u32_scratch ? *u32_scratch : scratch_u32_;
   const std::size_t n_before = checks_enabled ? stored_count(fields_) : 0;
@@ -94,9 +96,9 @@ void FieldRegistry::apply_permutation(std::span<const std::uint32_t> perm, bool 
                                                     " entries before the reorder, the store " +
                                                     std::to_string(n_before));
             using T = typename std::remove_pointer_t<std::decay_t<decltype(c)>>::value_type;
-            if constexpr (std::is_same_v<T, Real>) permute(*c, perm, *scratch);
-            if constexpr (std::is_same_v<T, std::uint32_t>) permute(*c, perm, s32);
-            if constexpr (std::is_same_v<T, std::uint8_t>) permute(*c, perm, scratch_u8_);
+            if constexpr (std::is_same_v<T, Real>) permute(*c, perm, *scratch, ranges);
+            if constexpr (std::is_same_v<T, std::uint32_t>) permute(*c, perm, s32, ranges);
+            if constexpr (std::is_same_v<T, std::uint8_t>) permute(*c, perm, scratch_u8_, ranges);
           }
         },
         f.components);
@@ -106,12 +108,20 @@ void FieldRegistry::apply_permutation(std::span<const std::uint32_t> perm, bool 
 }
 
 void FieldRegistry::resize(std::size_t n) {
+  // One array a task: growing the store touches its new pages, and the
+  // page faults of a large store (setup, checkpoint reads) then run on
+  // every core instead of one.
+  std::vector<std::function<void()>> jobs;
   for (auto& f : fields_)
     std::visit(
         [&](auto& comps) {
-          for (auto* c : comps) c->resize(n);
+          for (auto* c : comps)
+            if (c->size() != n) jobs.emplace_back([c, n] { c->resize(n); });
         },
         f.components);
+  const auto count = static_cast<std::ptrdiff_t>(jobs.size());
+#pragma omp parallel for schedule(dynamic, 1) if (count > 1)
+  for (std::ptrdiff_t k = 0; k < count; ++k) jobs[static_cast<std::size_t>(k)]();
 }
 
 template <int Dim>

@@ -12,6 +12,7 @@
 #include <variant>
 #include <vector>
 
+#include "damsph/core/thread_ranges.hpp"
 #include "damsph/core/types.hpp"
 
 namespace damsph {
@@ -52,8 +53,9 @@ class FieldRegistry {
   // shorter than the arrays removes the particles it does not list.
   // `u32_scratch` lends a buffer for the integer fields (the caller's
   // cell-index array, dead by then), so no extra per-particle array is kept.
+  // `split`: the thread ranges the new order is written by (default equal).
   void apply_permutation(std::span<const std::uint32_t> perm, bool keep_step_state = true,
-                         std::vector<std::uint32_t>* u32_scratch = nullptr);
+                         std::vector<std::uint32_t>* u32_scratch = nullptr, const ThreadRanges* split = nullptr);
   std::size_t scratch_bytes() const {
     return scratch_real_.capacity() * sizeof(Real) + scratch_u32_.capacity() * 4 + scratch_u8_.capacity();
   }
@@ -140,6 +142,8 @@ struct Particles {
   Real mass = 0;  // every particle carries the same mass, kg
 
   FieldRegistry registry;
+  // Which thread takes which particles in the per-particle loops.
+  ThreadRanges threads;
 
   Particles();
   Particles(const Particles&) = delete;  // registry holds pointers into members

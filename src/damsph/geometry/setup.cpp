@@ -457,7 +457,9 @@ void build_particles(const CaseConfig& c, Particles<Dim>& P) {
   P.resize(n);
   P.mass = c.physics.rho0 * std::pow(dx, Dim);
   const TaitEos eos(c.physics.rho0, c.physics.c0, c.physics.gamma);
-  for (std::size_t i = 0; i < n; ++i) {
+  // Each particle's state from its point alone: the fluid in parallel, the
+  // walls (whose model may keep more per particle) in order.
+  auto place = [&](std::size_t i) {
     const bool is_fluid = i < fluid.size();
     const std::size_t w = i - fluid.size();  // the wall point, for wall particles
     const Vec<Dim>& x = is_fluid ? fluid[i] : walls.x[w];
@@ -478,7 +480,7 @@ void build_particles(const CaseConfig& c, Particles<Dim>& P) {
       // they are now; the motion table's first row places them.
       for (int d = 0; d < Dim; ++d) P.x_ref[d][i] = x[d];
     }
-    if (is_fluid) continue;
+    if (is_fluid) return;
     WallSample<Dim> sample;
     if (model.surface_particles()) {
       sample.normal = walls.normal[w];
@@ -487,7 +489,11 @@ void build_particles(const CaseConfig& c, Particles<Dim>& P) {
     }
     if (model.needs_ghosts()) sample.ghost = ghost_of<Dim>(c, P.body[i], x);
     model.set_up(P, i, sample);
-  }
+  };
+  const auto fluid_n = static_cast<std::ptrdiff_t>(fluid.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < fluid_n; ++i) place(static_cast<std::size_t>(i));
+  for (std::size_t i = fluid.size(); i < n; ++i) place(i);
 }
 
 template <int Dim>

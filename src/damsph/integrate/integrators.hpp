@@ -39,10 +39,11 @@
 namespace damsph {
 
 namespace detail {
-template <class F>
-void for_each_particle(std::size_t n, F&& f) {
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) f(i);
+// Over the store's thread ranges, as the rate pass: each thread updates the
+// particles whose rates it wrote.
+template <int Dim, class F>
+void for_each_particle(const Particles<Dim>& P, F&& f) {
+  for_each_in_ranges(P.threads, P.size(), f);
 }
 
 // Stores a particle's new density, walls floored at rho_floor; true for a
@@ -77,7 +78,7 @@ class PredictorCorrector {
  private:
   template <int Dim>
   static void save(Particles<Dim>& P) {
-    detail::for_each_particle(P.size(), [&](std::size_t i) {
+    detail::for_each_particle(P, [&](std::size_t i) {
       for (int d = 0; d < Dim; ++d) {
         P.x_n[d][i] = P.x[d][i];
         P.v_n[d][i] = P.v[d][i];
@@ -88,7 +89,7 @@ class PredictorCorrector {
   // phi = phi^n + dt F; x uses the velocity of the state the rates were taken at.
   template <int Dim>
   void advance(Particles<Dim>& P, Real dt) const {
-    detail::for_each_particle(P.size(), [&](std::size_t i) {
+    detail::for_each_particle(P, [&](std::size_t i) {
       const Real rho = P.rho_n[i] + dt * P.drho[i];
       if (!detail::store_density(P, i, rho, rho_floor_)) return;
       for (int d = 0; d < Dim; ++d) {
@@ -112,7 +113,7 @@ class Symplectic {
   template <int Dim, class Rates>
   void step(Particles<Dim>& P, Real dt, Rates&& rates) {
     const Real h = 0.5 * dt;
-    detail::for_each_particle(P.size(), [&](std::size_t i) {
+    detail::for_each_particle(P, [&](std::size_t i) {
       P.rho_n[i] = P.rho[i];
       const Real rho = P.rho[i] + h * P.drho[i];
       if (!detail::store_density(P, i, rho, rho_floor_)) return;
@@ -123,7 +124,7 @@ class Symplectic {
       }
     });
     rates();  // F^{n+1/2}
-    detail::for_each_particle(P.size(), [&](std::size_t i) {
+    detail::for_each_particle(P, [&](std::size_t i) {
       const Real e = dt * P.drho[i] / P.rho[i];
       const Real rho = P.rho_n[i] * (2 + e) / (2 - e);
       if (!detail::store_density(P, i, rho, rho_floor_)) return;
@@ -153,7 +154,7 @@ class Verlet {
     // v_n/rho_n hold phi^{n-1}; the first step (and every M-th) is an Euler step.
     const bool euler = count_++ % euler_every_ == 0;
     const Real k = euler ? dt : 2 * dt;
-    detail::for_each_particle(P.size(), [&](std::size_t i) {
+    detail::for_each_particle(P, [&](std::size_t i) {
       const Real base_rho = euler ? P.rho[i] : P.rho_n[i];
       P.rho_n[i] = P.rho[i];
       const Real rho = base_rho + k * P.drho[i];
@@ -188,7 +189,7 @@ class Beeman {
   void step(Particles<Dim>& P, Real dt, Rates&& rates) {
     const bool first = !started_;
     started_ = true;
-    detail::for_each_particle(P.size(), [&](std::size_t i) {
+    detail::for_each_particle(P, [&](std::size_t i) {
       // acc/drho hold F^n; *_prev hold F^{n-1} (F^n on the first step).
       if (first) {
         for (int d = 0; d < Dim; ++d) P.acc_prev[d][i] = P.acc[d][i];
@@ -207,7 +208,7 @@ class Beeman {
       }
     });
     rates();  // F^{n+1} at the predicted state
-    detail::for_each_particle(P.size(), [&](std::size_t i) {
+    detail::for_each_particle(P, [&](std::size_t i) {
       const Real rho = P.rho_n[i] + dt / 12 * (5 * P.drho[i] + 8 * P.drho_n[i] - P.drho_prev[i]);
       P.drho_prev[i] = P.drho_n[i];
       if (detail::store_density(P, i, rho, rho_floor_))

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "damsph/core/check.hpp"
+#include "damsph/core/thread_ranges.hpp"
 #include "damsph/core/types.hpp"
 
 namespace damsph {
@@ -74,17 +75,19 @@ class CellList {
   // (computed in parallel; the counting sort itself is serial and cheap).
   // With `kind` (Kind per particle), fluid goes first, then the boundary
   // particles; without, one group.
+  // `split`: the thread ranges the positions were written by.
   void build(const PositionsView<Dim>& x, std::vector<std::uint32_t>& perm, std::vector<std::uint32_t>& cell,
-             std::span<const std::uint8_t> kind = {}) {
+             std::span<const std::uint8_t> kind = {}, const ThreadRanges* split = nullptr) {
     if (2 * cells_ >= (std::size_t{1} << 32) - 1) throw std::length_error("cell grid too large");
     const std::size_t n = x[0].size();
     groups_ = kind.empty() ? 1 : 2;
     cell_start_.assign(groups_ * cells_ + 1, 0);
     cell.resize(n);
     const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
+    const ThreadRanges equal;
+    for_each_in_ranges(split ? *split : equal, n, [&](std::size_t i) {
       cell[i] = static_cast<std::uint32_t>(cell_of(x, i) + (!kind.empty() && kind[i] != fluid ? cells_ : 0));
+    });
     for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell[i] + 1];
     for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
     perm.resize(n);

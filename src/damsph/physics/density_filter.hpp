@@ -75,8 +75,7 @@ void filter_density(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel
       scratch[a] = num / den;
     }
   }
-#pragma omp parallel for schedule(static)
-  for (std::size_t a = 0; a < n; ++a) P.rho[a] = scratch[a];
+  for_each_in_ranges(P.threads, n, [&](std::size_t a) { P.rho[a] = scratch[a]; });
 }
 
 }  // namespace damsph

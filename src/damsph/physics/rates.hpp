@@ -18,7 +18,10 @@
 //   dt_f = min_a sqrt(h / |f_a|),  dt_cv = min_a h / (c_a + max_b |h v_ab.r_ab / (r_ab^2 + eta^2)|).
 #pragma once
 
+#include <omp.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -63,7 +66,7 @@ struct RateParams {
 
 // Particles per block of the parallel loop: each block is summed by one
 // thread in index order, so block sums (thermal energy) are reproducible.
-inline constexpr std::size_t rate_block = 256;
+inline constexpr std::size_t rate_block = ThreadRanges::block;
 
 // Thermal energy (Monaghan 1992): de_a/dt = 1/2 sum_b m_b (P_a/rho_a^2 +
 // P_b/rho_b^2 + Pi_ab) v_ab . grad_a W_ab, which for any pair force is
@@ -313,43 +316,58 @@ struct RatePass {
 
   RateLimits run() {
     const std::size_t n = P.size();
-    const auto fluid_kind = static_cast<std::uint8_t>(Kind::Fluid);
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) P.p[i] = eos.pressure(P.rho[i]);
+    for_each_in_ranges(P.threads, n, [&](std::size_t i) { P.p[i] = eos.pressure(P.rho[i]); });
     Real dtf = std::numeric_limits<Real>::infinity();
     Real dtcv = std::numeric_limits<Real>::infinity();
     const std::size_t blocks = (n + rate_block - 1) / rate_block;
     std::vector<Real> block_heat(blocks, 0);
     const std::size_t blk_hi = std::min(blocks, prm.blocks.hi);
-    // Dynamic blocks: wall particles are cheap and cluster in index ranges.
-    // Each particle's sums do not depend on which thread computes them.
-#pragma omp parallel for schedule(dynamic, 1) reduction(min : dtf, dtcv)
-    for (std::size_t blk = prm.blocks.lo; blk < blk_hi; ++blk) {
-      Real heat = 0;
-      const std::size_t end = std::min(n, (blk + 1) * rate_block);
-      for (std::size_t i = blk * rate_block; i < end; ++i) {
-        if (P.kind[i] != fluid_kind) {
-          wall(i);
-          continue;
-        }
-        const Real c_a = eos.sound_speed(P.rho[i]);
-        const FluidSums<Dim> s = fluid(i, c_a);
-        P.drho[i] = s.drho;
-        heat += m * s.de;
-        for (int d = 0; d < Dim; ++d) {
-          P.acc[d][i] = s.acc[d];
-          P.xsph[d][i] = prm.xsph_eps * s.xs[d];
-        }
-        const Real f = norm(s.acc);
-        if (f > 0) dtf = std::min(dtf, std::sqrt(h / f));
-        dtcv = std::min(dtcv, h / (c_a + s.visc_max));
+    // Each thread takes the blocks of its range of the store's split, and
+    // times them: the next split balances these times. Each particle's sums
+    // do not depend on which thread computes them.
+    std::vector<double>& seconds = P.threads.block_seconds();
+    seconds.assign(blocks, 0.0);
+#pragma omp parallel reduction(min : dtf, dtcv)
+    {
+      const auto mine = P.threads.range(omp_get_thread_num(), omp_get_num_threads(), n);
+      const std::size_t lo = std::max(prm.blocks.lo, mine.lo / rate_block);
+      const std::size_t hi = std::min(blk_hi, (mine.hi + rate_block - 1) / rate_block);
+      for (std::size_t blk = lo; blk < hi; ++blk) {
+        const auto t0 = std::chrono::steady_clock::now();
+        block_heat[blk] = block(blk, dtf, dtcv);
+        seconds[blk] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       }
-      block_heat[blk] = heat;
     }
+    P.threads.rebalance(n, omp_get_max_threads());
     if (prm.blocks.heat.size() == blocks) std::copy(block_heat.begin(), block_heat.end(), prm.blocks.heat.begin());
     Real heat = 0;
     for (const Real b : block_heat) heat += b;
     return {dtf, dtcv, heat};
+  }
+
+  // One block's rates; returns its heat, lowers the time-step limits.
+  Real block(std::size_t blk, Real& dtf, Real& dtcv) {
+    const auto fluid_kind = static_cast<std::uint8_t>(Kind::Fluid);
+    Real heat = 0;
+    const std::size_t end = std::min(P.size(), (blk + 1) * rate_block);
+    for (std::size_t i = blk * rate_block; i < end; ++i) {
+      if (P.kind[i] != fluid_kind) {
+        wall(i);
+        continue;
+      }
+      const Real c_a = eos.sound_speed(P.rho[i]);
+      const FluidSums<Dim> s = fluid(i, c_a);
+      P.drho[i] = s.drho;
+      heat += m * s.de;
+      for (int d = 0; d < Dim; ++d) {
+        P.acc[d][i] = s.acc[d];
+        P.xsph[d][i] = prm.xsph_eps * s.xs[d];
+      }
+      const Real f = norm(s.acc);
+      if (f > 0) dtf = std::min(dtf, std::sqrt(h / f));
+      dtcv = std::min(dtcv, h / (c_a + s.visc_max));
+    }
+    return heat;
   }
 };
 }  // namespace detail

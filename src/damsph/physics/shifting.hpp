@@ -221,15 +221,14 @@ ShiftStats shift_particles(Particles<Dim>& P, const Neighbors& nb, const Kernel&
   detail::unconstrained_shift(P, nb, kernel, s, D, dx, w);
   const ShiftStats stats = detail::constrain_shift(P, nb, s, dx, w);
   // Every shift was computed from the old positions; now all move.
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!P.is_fluid(i)) continue;
+  for_each_in_ranges(P.threads, n, [&](std::size_t i) {
+    if (!P.is_fluid(i)) return;
     for (int d = 0; d < Dim; ++d) P.x[d][i] += w.shift[d][i];
     if (s.correct_fields) {
       P.rho[i] += w.drho[i];
       for (int c = 0; c < Dim; ++c) P.v[c][i] += w.dv[c][i];
     }
-  }
+  });
   return stats;
 }
 

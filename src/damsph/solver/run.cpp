@@ -68,6 +68,10 @@ std::string summary_json(const CaseConfig& c, const RunSummary& s) {
   j["threads"] = s.threads;
   j["ranks"] = s.ranks;
   j["rate_exchange_seconds"] = json_number(s.exchange_seconds);
+  j["step_seconds"] = json_number(s.step_seconds);
+  j["step_ns_per_particle"] = json_number(
+      s.session_steps > 0 && particles > 0 ? 1e9 * s.step_seconds / (static_cast<double>(s.session_steps) * particles)
+                                           : 0.0);
   j["particle_steps_per_second"] = json_number(per_second(s.steps));
   j["particle_force_evaluations_per_second"] = json_number(per_second(s.force_evaluations));
   j["bytes_per_particle"] = json_number(s.bytes_per_particle);
@@ -378,9 +382,14 @@ std::optional<Instability> step_to_end(Session<Dim>& r, spdlog::logger& progress
        last_report = last_progress;
   ProgressMeter progress(c.time.end, sim.time(), sim.steps());
   std::optional<Instability> bad;
+  const long steps0 = sim.steps();
   while (sim.time() < c.time.end - r.eps && (c.time.max_steps == 0 || sim.steps() < c.time.max_steps)) {
+    const auto t0 = std::chrono::steady_clock::now();
     r.st.last = sim.step();
-    if ((bad = sim.check_health())) break;
+    bad = sim.check_health();
+    r.s.step_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.s.session_steps = sim.steps() - steps0;
+    if (bad) break;
     r.write_outputs(false);
     const auto now = std::chrono::steady_clock::now();
     // Every rank stops after the same step (the others would wait for it).

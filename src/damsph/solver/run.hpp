@@ -44,6 +44,11 @@ struct RunSummary {
   int threads = 1;
   int ranks = 1;                // MPI ranks sharing the rate passes (docs/mpi.md)
   double exchange_seconds = 0;  // wall time this session spent gathering their rates
+  // Wall time this session spent in its `session_steps` time steps (rate
+  // passes, integration, reorder, health checks): no setup, outputs or
+  // checkpoints, so the cost per particle-step of the solver alone.
+  double step_seconds = 0;
+  long session_steps = 0;
   std::size_t fluid_particles = 0, boundary_particles = 0;
   std::size_t outflow = 0;  // fluid particles removed through open sides
   std::size_t leaked = 0;   // fluid particles removed through closed walls

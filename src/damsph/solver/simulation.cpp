@@ -1,6 +1,8 @@
 #include "damsph/solver/simulation.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
+
 #include <chrono>
 #include <cmath>
 
@@ -135,16 +137,15 @@ double Simulation<Dim>::bytes_per_particle() const {
 template <int Dim>
 void Simulation<Dim>::sort_by_cell(bool keep_step_state) {
   const PositionsView<Dim> X = P_->positions();
-  cells_.build(X, perm_, cell_scratch_, P_->kind);
+  cells_.build(X, perm_, cell_scratch_, P_->kind, &P_->threads);
   cells_match_store_ = true;
-  P_->registry.apply_permutation(perm_, keep_step_state, &cell_scratch_);
+  P_->registry.apply_permutation(perm_, keep_step_state, &cell_scratch_, &P_->threads);
 }
 
 template <int Dim>
 void Simulation<Dim>::refresh_pressure() {
   auto& P = *P_;
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < P.size(); ++i) P.p[i] = eos_.pressure(P.rho[i]);
+  for_each_in_ranges(P.threads, P.size(), [&](std::size_t i) { P.p[i] = eos_.pressure(P.rho[i]); });
 }
 
 template <int Dim>
@@ -528,11 +529,10 @@ void Simulation<Dim>::move_bodies(Real t) {
   for (std::size_t k = 0; k < cfg_.obstacles.size(); ++k)
     pose[k] = floating_of_obstacle_[k] >= 0 ? floating_pose_[static_cast<std::size_t>(floating_of_obstacle_[k])]
                                             : obstacle_pose<Dim>(cfg_.obstacles[k], t);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < P.size(); ++i) {
-    if (P.body[i] < 2) continue;
+  for_each_in_ranges(P.threads, P.size(), [&](std::size_t i) {
+    if (P.body[i] < 2) return;
     const auto& o = cfg_.obstacles[P.body[i] - 2u];
-    if (o.motion.empty() && !o.floating) continue;
+    if (o.motion.empty() && !o.floating) return;
     Vec<Dim> xr, x, v;
     for (int d = 0; d < Dim; ++d) xr[d] = P.x_ref[d][i];
     const auto& pz = pose[P.body[i] - 2u];
@@ -547,7 +547,7 @@ void Simulation<Dim>::move_bodies(Real t) {
       const Vec<Dim> n = pz.turn(nr);
       for (int d = 0; d < Dim; ++d) P.wall_normal[d][i] = n[d];
     }
-  }
+  });
 }
 
 template <int Dim>
@@ -603,29 +603,21 @@ std::optional<Instability> floating_health(const std::vector<FloatingBody<Dim>>&
   return std::nullopt;
 }
 
-// The first particle, in index order (deterministic), whose state is not
-// finite or whose density is outside the case's bounds.
+// Why particle i's state is unhealthy (not finite, or its density outside
+// the case's bounds), or nothing.
 template <int Dim>
-std::optional<Instability> particle_health(const Particles<Dim>& P, const CaseConfig& cfg, Real time, long step) {
-  const Real rho_lo = cfg.health.rho_min_ratio * cfg.physics.rho0;
-  const Real rho_hi = cfg.health.rho_max_ratio * cfg.physics.rho0;
-  for (std::size_t i = 0; i < P.size(); ++i) {
-    bool finite = std::isfinite(P.rho[i]);
-    for (int d = 0; d < Dim; ++d) finite = finite && std::isfinite(P.x[d][i]) && std::isfinite(P.v[d][i]);
-    const auto where = [&] {
-      std::string s = "(";
-      for (int d = 0; d < Dim; ++d) s += fmt::format("{}{:.4g}", d ? ", " : "", P.x[d][i]);
-      return s + ") m";
-    };
-    if (!finite)
-      return Instability{time, step, P.id[i], fmt::format("non-finite position, velocity or density at {}", where())};
-    if (P.rho[i] < rho_lo || P.rho[i] > rho_hi)
-      return Instability{time, step, P.id[i],
-                         fmt::format("density {:.6g} kg/m^3 outside [{:.6g}, {:.6g}] at {} "
-                                     "(time step too large or speed of sound too low)",
-                                     P.rho[i], rho_lo, rho_hi, where())};
-  }
-  return std::nullopt;
+std::optional<std::string> unhealthy(const Particles<Dim>& P, std::size_t i, Real rho_lo, Real rho_hi) {
+  bool finite = std::isfinite(P.rho[i]);
+  for (int d = 0; d < Dim; ++d) finite = finite && std::isfinite(P.x[d][i]) && std::isfinite(P.v[d][i]);
+  if (finite && P.rho[i] >= rho_lo && P.rho[i] <= rho_hi) return std::nullopt;
+  std::string where = "(";
+  for (int d = 0; d < Dim; ++d) where += fmt::format("{}{:.4g}", d ? ", " : "", P.x[d][i]);
+  where += ") m";
+  if (!finite) return fmt::format("non-finite position, velocity or density at {}", where);
+  return fmt::format(
+      "density {:.6g} kg/m^3 outside [{:.6g}, {:.6g}] at {} "
+      "(time step too large or speed of sound too low)",
+      P.rho[i], rho_lo, rho_hi, where);
 }
 }  // namespace
 
@@ -635,31 +627,51 @@ std::optional<Instability> Simulation<Dim>::check_health() {
   const std::size_t n = P.size();
   const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
   if (auto bad = floating_health(floating_, cfg_, time_, steps_)) return bad;
-  if (auto bad = particle_health(P, cfg_, time_, steps_)) return bad;
 
-  // Remove particles that left the domain: through an open side that is
+  // Particles that left the domain are removed: through an open side that is
   // outflow; through a closed wall it is a leak, a sign of instability.
   // Every few steps, fluid more than dx/2 inside a tank wall or an obstacle
   // (whatever the wall model) is a leak too, removed and counted the same.
   std::optional<SolidInterior<Dim>> solids;
   std::vector<BodyPose<Dim>> poses;
-  std::vector<std::uint8_t> inside;
   if (steps_ % 10 == 0) {
     solids.emplace(cfg_, 0.5 * cfg_.particles.dx);
     for (std::size_t k = 0; k < cfg_.obstacles.size(); ++k)
       poses.push_back(floating_of_obstacle_[k] >= 0 ? floating_pose_[static_cast<std::size_t>(floating_of_obstacle_[k])]
                                                     : obstacle_pose<Dim>(cfg_.obstacles[k], time_));
-    inside.assign(n, 0);
-#pragma omp parallel for schedule(static)
-    for (std::size_t i = 0; i < n; ++i)
-      if (P.kind[i] == fluid) inside[i] = solids->contains(P.pos(i), poses);
   }
+  auto outside = [&](std::size_t i) {
+    bool out = false;
+    for (int d = 0; d < Dim; ++d) out = out || P.x[d][i] < domain_.lo[d] || P.x[d][i] > domain_.hi[d];
+    return out;
+  };
+  auto in_solid = [&](std::size_t i) { return solids && P.kind[i] == fluid && solids->contains(P.pos(i), poses); };
+
+  // One parallel scan over the thread ranges (each thread reads the rows it
+  // wrote): the first unhealthy particle in index order, and whether any
+  // particle is to be removed; the serial pass below runs only then.
+  const Real rho_lo = cfg_.health.rho_min_ratio * cfg_.physics.rho0;
+  const Real rho_hi = cfg_.health.rho_max_ratio * cfg_.physics.rho0;
+  std::size_t first_bad = n;
+  bool any_removed = false;
+#pragma omp parallel reduction(min : first_bad) reduction(|| : any_removed)
+  {
+    const auto r = P.threads.range(omp_get_thread_num(), omp_get_num_threads(), n);
+    std::size_t mine = n;  // (the reduction's private copy starts at the largest value, not n)
+    for (std::size_t i = r.lo; i < r.hi; ++i) {
+      if (mine == n && unhealthy(P, i, rho_lo, rho_hi)) mine = i;
+      any_removed = any_removed || outside(i) || in_solid(i);
+    }
+    first_bad = std::min(first_bad, mine);
+  }
+  if (first_bad < n) return Instability{time_, steps_, P.id[first_bad], *unhealthy(P, first_bad, rho_lo, rho_hi)};
+  if (!any_removed) return std::nullopt;
+
   std::vector<std::uint32_t> keep;
   keep.reserve(n);
   std::optional<std::uint32_t> first_leak;
   for (std::size_t i = 0; i < n; ++i) {
-    bool out = false, leak = !inside.empty() && inside[i];
-    out = leak;
+    bool leak = in_solid(i), out = leak;
     for (int d = 0; d < Dim; ++d) {
       const bool below = P.x[d][i]<domain_.lo[d], above = P.x[d][i]> domain_.hi[d];
       if (below || above) {
