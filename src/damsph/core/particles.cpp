@@ -1,5 +1,7 @@
 #include "damsph/core/particles.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <functional>
 
@@ -29,15 +31,31 @@ const FieldInfo* FieldRegistry::find(const std::string& name) const {
 }
 
 namespace {
-// The permutation may be shorter than the arrays: that is how particles are
-// removed (perm lists the survivors).
+// The arrays of one element type that a reorder carries, and the scratch
+// array they rotate through: phase k gathers array k into the scratch
+// (k = 0) or into the buffer of array k - 1, whose old values every thread
+// has read by then. All phases run in one parallel region with a barrier
+// between them, since waking the other threads for a region of its own per
+// array costs twice a barrier (26 against 13 us with passive waiting).
 template <class T>
-void permute(std::vector<T>& a, std::span<const std::uint32_t> perm, std::vector<T>& scratch,
-             const ThreadRanges& split) {
-  scratch.resize(perm.size());
-  for_each_in_ranges(split, perm.size(), [&](std::size_t i) { scratch[i] = a[perm[i]]; });
-  a.swap(scratch);
-}
+struct PermuteChain {
+  std::vector<std::vector<T>*> arrays;
+  std::vector<T>* scratch = nullptr;
+
+  // new[i] = old[perm[i]] of array k for i in [lo, hi).
+  void gather(std::size_t k, std::span<const std::uint32_t> perm, std::size_t lo, std::size_t hi) const {
+    if (k >= arrays.size()) return;
+    const T* src = arrays[k]->data();
+    T* dst = k == 0 ? scratch->data() : arrays[k - 1]->data();
+    for (std::size_t i = lo; i < hi; ++i) dst[i] = src[perm[i]];
+  }
+  // After the last phase array k's new values lie in the buffer phase k
+  // wrote: swapping each array with the scratch in turn puts them in place
+  // and leaves the last array's old buffer as the scratch.
+  void rotate() {
+    for (auto* a : arrays) a->swap(*scratch);
+  }
+};
 
 // Particles in the store: the length of the first field (they all agree).
 std::size_t stored_count(const std::vector<FieldInfo>& fields) {
@@ -86,6 +104,9 @@ void FieldRegistry::apply_permutation(std::span<const std::uint32_t> perm, bool 
   std::vector<std::uint32_t>& s32 = u32_scratch ? *u32_scratch : scratch_u32_;
   const std::size_t n_before = checks_enabled ? stored_count(fields_) : 0;
   if constexpr (checks_enabled) check_permutation(perm, n_before);
+  PermuteChain<Real> reals{{}, scratch};
+  PermuteChain<std::uint32_t> u32s{{}, &s32};
+  PermuteChain<std::uint8_t> u8s{{}, &scratch_u8_};
   for (auto& f : fields_) {
     const bool carry = f.role == FieldRole::State || (f.role == FieldRole::StepState && keep_step_state);
     if (!carry) continue;
@@ -96,13 +117,32 @@ void FieldRegistry::apply_permutation(std::span<const std::uint32_t> perm, bool 
                                                     " entries before the reorder, the store " +
                                                     std::to_string(n_before));
             using T = typename std::remove_pointer_t<std::decay_t<decltype(c)>>::value_type;
-            if constexpr (std::is_same_v<T, Real>) permute(*c, perm, *scratch, ranges);
-            if constexpr (std::is_same_v<T, std::uint32_t>) permute(*c, perm, s32, ranges);
-            if constexpr (std::is_same_v<T, std::uint8_t>) permute(*c, perm, scratch_u8_, ranges);
+            if constexpr (std::is_same_v<T, Real>) reals.arrays.push_back(c);
+            if constexpr (std::is_same_v<T, std::uint32_t>) u32s.arrays.push_back(c);
+            if constexpr (std::is_same_v<T, std::uint8_t>) u8s.arrays.push_back(c);
           }
         },
         f.components);
   }
+  const std::size_t n = perm.size();
+  // Phase 0 writes the scratch; the later phases write arrays of n_before >= n.
+  reals.scratch->resize(std::max(reals.scratch->size(), n));
+  u32s.scratch->resize(std::max(u32s.scratch->size(), n));
+  u8s.scratch->resize(std::max(u8s.scratch->size(), n));
+  const std::size_t phases = std::max({reals.arrays.size(), u32s.arrays.size(), u8s.arrays.size()});
+#pragma omp parallel
+  {
+    const auto r = ranges.range(omp_get_thread_num(), omp_get_num_threads(), n);
+    for (std::size_t k = 0; k < phases; ++k) {
+      reals.gather(k, perm, r.lo, r.hi);
+      u32s.gather(k, perm, r.lo, r.hi);
+      u8s.gather(k, perm, r.lo, r.hi);
+#pragma omp barrier
+    }
+  }
+  reals.rotate();
+  u32s.rotate();
+  u8s.rotate();
   resize(perm.size());  // fields not carried, and the scratch lender
   check_lengths(perm.size());
 }
