@@ -8,8 +8,10 @@
 # same machine load. Printed per case: particles, best force-evals/s of each
 # binary with 1 / 2 threads, peak RSS in bytes per particle (new binary,
 # 2 threads, over the whole run including frame writes, less the RSS of
-# `damsph --help`: the executable and its libraries), the new binary's
-# 1 -> 2 thread speed-up, and new/old as the median of the alternating pairs.
+# `damsph --help`: the executable and its libraries), each binary's
+# 1 -> 2 thread speed-up (median over the repeats of the 2-thread run over
+# the 1-thread run of the same repeat), and new/old as the median of the
+# alternating pairs.
 # CASES (space separated names from bench/cases/) picks a subset.
 set -euo pipefail
 
@@ -39,7 +41,8 @@ EOF
 }
 
 base_kib=$(/usr/bin/time -f '%M' -o "$work/rss" "$new" --help >/dev/null 2>&1; tail -n1 "$work/rss")
-printf '%-11s %9s %21s %21s %9s %7s %13s\n' case particles "old M evals/s 1/2thr" "new M evals/s 1/2thr" "new B/pt" "new 1->2" "new/old 1/2"
+printf '%-11s %9s %21s %21s %9s %13s %13s\n' case particles "old M evals/s 1/2thr" "new M evals/s 1/2thr" "new B/pt" \
+  "1->2 old/new" "new/old 1/2"
 for name in $cases; do
   case_file="$here/cases/$name.toml"
   rows="$work/$name.rows"
@@ -56,10 +59,15 @@ import statistics, sys
 rows = [l.split() for l in open(sys.argv[1])]
 best = lambda t, k: max(float(r[k]) for r in rows if r[0] == t)
 ratio = lambda t: statistics.median(float(r[4]) / float(r[1]) for r in rows if r[0] == t)
+# 1 -> 2 threads: the median over the repeats of each binary's 2-thread run
+# over its 1-thread run of the same repeat (seconds apart, so the host's
+# state, which drifts by tens of per cent, is nearly the same for both).
+one, two = [r for r in rows if r[0] == "1"], [r for r in rows if r[0] == "2"]
+scaling = lambda k: statistics.median(float(b[k]) / float(a[k]) for a, b in zip(one, two))
 parts = int(rows[0][2])
 rss = (max(int(r[6]) for r in rows if r[0] == "2") - int(sys.argv[3])) * 1024 / parts
 print(f"{sys.argv[2]:<11} {parts:>9} {best('1',1)/1e6:>10.3f} / {best('2',1)/1e6:<8.3f} "
-      f"{best('1',4)/1e6:>10.3f} / {best('2',4)/1e6:<8.3f} {rss:>9.0f} {best('2',4)/best('1',4):>7.2f} "
+      f"{best('1',4)/1e6:>10.3f} / {best('2',4)/1e6:<8.3f} {rss:>9.0f} {scaling(1):>6.2f} / {scaling(4):<4.2f} "
       f"{ratio('1'):>6.2f} / {ratio('2'):<5.2f}")
 EOF
 done

@@ -33,6 +33,8 @@ VARIANTS = {
     "riemann": ["physics.viscosity.model=riemann", "physics.viscosity.alpha=0"],
     "riemann_av": ["physics.viscosity.model=riemann"],  # with the case's alpha = 0.02 beside it
     "dynamic": ["boundary.model=dynamic"],
+    "shifting": ["physics.shifting=fickian"],  # Lind et al. 2012 with Sun et al.'s anti-clumping term
+    "riemann_shifting": ["physics.viscosity.model=riemann", "physics.viscosity.alpha=0", "physics.shifting=fickian"],
 }
 
 

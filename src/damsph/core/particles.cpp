@@ -31,29 +31,32 @@ const FieldInfo* FieldRegistry::find(const std::string& name) const {
 }
 
 namespace {
-// The arrays of one element type that a reorder carries, and the scratch
-// array they rotate through: phase k gathers array k into the scratch
-// (k = 0) or into the buffer of array k - 1, whose old values every thread
-// has read by then. All phases run in one parallel region with a barrier
-// between them, since waking the other threads for a region of its own per
-// array costs twice a barrier (26 against 13 us with passive waiting).
+// The arrays of one element type that a reorder carries, and the S scratch
+// arrays they rotate through: phase k gathers arrays kS .. kS + S - 1, array
+// j into scratch j (j < S) or into the buffer of array j - S, whose old
+// values every thread has read in the phase before. All phases run in one
+// parallel region with a barrier between them (a barrier costs half a
+// region with passive waiting), so more scratch means fewer barriers.
 template <class T>
 struct PermuteChain {
   std::vector<std::vector<T>*> arrays;
-  std::vector<T>* scratch = nullptr;
+  std::vector<std::vector<T>*> scratch;
 
-  // new[i] = old[perm[i]] of array k for i in [lo, hi).
+  std::size_t phases() const { return (arrays.size() + scratch.size() - 1) / scratch.size(); }
+  // new[i] = old[perm[i]] of the arrays of phase k, for i in [lo, hi).
   void gather(std::size_t k, std::span<const std::uint32_t> perm, std::size_t lo, std::size_t hi) const {
-    if (k >= arrays.size()) return;
-    const T* src = arrays[k]->data();
-    T* dst = k == 0 ? scratch->data() : arrays[k - 1]->data();
-    for (std::size_t i = lo; i < hi; ++i) dst[i] = src[perm[i]];
+    const std::size_t s = scratch.size();
+    for (std::size_t j = k * s; j < std::min(arrays.size(), (k + 1) * s); ++j) {
+      const T* src = arrays[j]->data();
+      T* dst = j < s ? scratch[j]->data() : arrays[j - s]->data();
+      for (std::size_t i = lo; i < hi; ++i) dst[i] = src[perm[i]];
+    }
   }
-  // After the last phase array k's new values lie in the buffer phase k
-  // wrote: swapping each array with the scratch in turn puts them in place
-  // and leaves the last array's old buffer as the scratch.
+  // After the last phase array j's new values lie in the buffer its phase
+  // wrote: swapping each array in turn with its scratch (j mod S) puts them
+  // in place and leaves the last arrays' old buffers as the scratch.
   void rotate() {
-    for (auto* a : arrays) a->swap(*scratch);
+    for (std::size_t j = 0; j < arrays.size(); ++j) arrays[j]->swap(*scratch[j % scratch.size()]);
   }
 };
 
@@ -89,24 +92,27 @@ void FieldRegistry::check_lengths(std::size_t n) const {
         f.components);
 }
 
-std::vector<Real>* FieldRegistry::scratch_for(std::size_t) {
+std::vector<std::vector<Real>*> FieldRegistry::real_scratch() {
+  // The Transient arrays are recomputed after every reorder before they
+  // are read, so their buffers are free while it runs.
+  std::vector<std::vector<Real>*> s;
   for (auto& f : fields_)
     if (f.role == FieldRole::Transient)
-      if (auto* c = std::get_if<std::vector<std::vector<Real>*>>(&f.components)) return (*c)[0];
-  return &scratch_real_;
+      if (auto* c = std::get_if<std::vector<std::vector<Real>*>>(&f.components))
+        s.insert(s.end(), c->begin(), c->end());
+  if (s.empty()) s.push_back(&scratch_real_);
+  return s;
 }
 
 void FieldRegistry::apply_permutation(std::span<const std::uint32_t> perm, bool keep_step_state,
                                       std::vector<std::uint32_t>* u32_scratch, const ThreadRanges* split) {
-  const ThreadRanges equal;
-  const ThreadRanges& ranges = split ? *split : equal;
-  std::vector<Real>* scratch = scratch_for(perm.size());
+  const ThreadRanges& ranges = ThreadRanges::or_equal(split);
   std::vector<std::uint32_t>& s32 = u32_scratch ? *u32_scratch : scratch_u32_;
   const std::size_t n_before = checks_enabled ? stored_count(fields_) : 0;
   if constexpr (checks_enabled) check_permutation(perm, n_before);
-  PermuteChain<Real> reals{{}, scratch};
-  PermuteChain<std::uint32_t> u32s{{}, &s32};
-  PermuteChain<std::uint8_t> u8s{{}, &scratch_u8_};
+  PermuteChain<Real> reals{{}, real_scratch()};
+  PermuteChain<std::uint32_t> u32s{{}, {&s32}};
+  PermuteChain<std::uint8_t> u8s{{}, {&scratch_u8_}};
   for (auto& f : fields_) {
     const bool carry = f.role == FieldRole::State || (f.role == FieldRole::StepState && keep_step_state);
     if (!carry) continue;
@@ -126,10 +132,13 @@ void FieldRegistry::apply_permutation(std::span<const std::uint32_t> perm, bool 
   }
   const std::size_t n = perm.size();
   // Phase 0 writes the scratch; the later phases write arrays of n_before >= n.
-  reals.scratch->resize(std::max(reals.scratch->size(), n));
-  u32s.scratch->resize(std::max(u32s.scratch->size(), n));
-  u8s.scratch->resize(std::max(u8s.scratch->size(), n));
-  const std::size_t phases = std::max({reals.arrays.size(), u32s.arrays.size(), u8s.arrays.size()});
+  auto fit = [n](auto& chain) {
+    for (auto* a : chain.scratch) a->resize(std::max(a->size(), n));
+  };
+  fit(reals);
+  fit(u32s);
+  fit(u8s);
+  const std::size_t phases = std::max({reals.phases(), u32s.phases(), u8s.phases()});
 #pragma omp parallel
   {
     const auto r = ranges.range(omp_get_thread_num(), omp_get_num_threads(), n);
@@ -137,7 +146,9 @@ void FieldRegistry::apply_permutation(std::span<const std::uint32_t> perm, bool 
       reals.gather(k, perm, r.lo, r.hi);
       u32s.gather(k, perm, r.lo, r.hi);
       u8s.gather(k, perm, r.lo, r.hi);
+      if (k + 1 < phases) {  // the region's end waits for the last
 #pragma omp barrier
+      }
     }
   }
   reals.rotate();
@@ -159,6 +170,7 @@ void FieldRegistry::resize(std::size_t n) {
             if (c->size() != n) jobs.emplace_back([c, n] { c->resize(n); });
         },
         f.components);
+  if (jobs.empty()) return;  // a reorder that keeps every particle
   const auto count = static_cast<std::ptrdiff_t>(jobs.size());
 #pragma omp parallel for schedule(dynamic, 1) if (count > 1)
   for (std::ptrdiff_t k = 0; k < count; ++k) jobs[static_cast<std::size_t>(k)]();

@@ -66,7 +66,7 @@ class FieldRegistry {
   void check_lengths(std::size_t n) const;
 
  private:
-  std::vector<Real>* scratch_for(std::size_t n);
+  std::vector<std::vector<Real>*> real_scratch();
 
   std::vector<FieldInfo> fields_;
   std::vector<Real> scratch_real_;  // used only when no Transient Real field exists

@@ -47,6 +47,12 @@ class ThreadRanges {
     return {std::min(n, blocks * tt / parts * block), std::min(n, blocks * (tt + 1) / parts * block)};
   }
 
+  // `split`, or equal counts where there is none (a caller without a store).
+  static const ThreadRanges& or_equal(const ThreadRanges* split) {
+    static const ThreadRanges equal;
+    return split ? *split : equal;
+  }
+
   // Splits the blocks of `n` particles into `threads` contiguous ranges of
   // near-equal summed cost (one cost per block, any unit).
   void balance(std::span<const double> cost, std::size_t n, int threads) {

@@ -16,7 +16,9 @@
 
 namespace damsph {
 
-inline constexpr std::uint32_t checkpoint_format = 1;
+// 2: a field that the next step writes before it reads it is saved empty
+// (1 saved every field; a resume refuses another damsph version anyway).
+inline constexpr std::uint32_t checkpoint_format = 2;
 
 // 64-bit FNV-1a over 8-byte words (bytes for the tail): fast enough to
 // check gigabytes, and the same on writing and reading.

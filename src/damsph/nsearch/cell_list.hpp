@@ -84,8 +84,7 @@ class CellList {
     cell_start_.assign(groups_ * cells_ + 1, 0);
     cell.resize(n);
     const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
-    const ThreadRanges equal;
-    for_each_in_ranges(split ? *split : equal, n, [&](std::size_t i) {
+    for_each_in_ranges(ThreadRanges::or_equal(split), n, [&](std::size_t i) {
       cell[i] = static_cast<std::uint32_t>(cell_of(x, i) + (!kind.empty() && kind[i] != fluid ? cells_ : 0));
     });
     for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell[i] + 1];

@@ -316,7 +316,6 @@ struct RatePass {
 
   RateLimits run() {
     const std::size_t n = P.size();
-    for_each_in_ranges(P.threads, n, [&](std::size_t i) { P.p[i] = eos.pressure(P.rho[i]); });
     Real dtf = std::numeric_limits<Real>::infinity();
     Real dtcv = std::numeric_limits<Real>::infinity();
     const std::size_t blocks = (n + rate_block - 1) / rate_block;
@@ -330,6 +329,11 @@ struct RatePass {
 #pragma omp parallel reduction(min : dtf, dtcv)
     {
       const auto mine = P.threads.range(omp_get_thread_num(), omp_get_num_threads(), n);
+      // The pressures first, each thread its own range (every rank all of
+      // them: they are its neighbours'), in this region: a barrier costs
+      // half a region of its own.
+      for (std::size_t i = mine.lo; i < mine.hi; ++i) P.p[i] = eos.pressure(P.rho[i]);
+#pragma omp barrier
       const std::size_t lo = std::max(prm.blocks.lo, mine.lo / rate_block);
       const std::size_t hi = std::min(blk_hi, (mine.hi + rate_block - 1) / rate_block);
       for (std::size_t blk = lo; blk < hi; ++blk) {

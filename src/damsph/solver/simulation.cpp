@@ -721,12 +721,31 @@ void Simulation<Dim>::save_state(CheckpointWriter& w) const {
   w.pod(P.mass);
   w.pod(static_cast<std::uint64_t>(P.size()));
   w.pod(static_cast<std::uint64_t>(P.registry.fields().size()));
+  // A field the next step overwrites before it reads it is saved empty:
+  // the rates when the integrator evaluates them at the step's start (or
+  // they are stale anyway), the start-of-step state when no step carries it
+  // over. That is 6 of 14 arrays (2D, Verlet) that no resume needs.
+  const auto [fresh_rates, keeps_history] = std::visit(
+      [](const auto& i) {
+        return std::pair{i.fresh_rates, i.keeps_history};
+      },
+      integrator_);
+  auto needed = [&, fresh_rates = fresh_rates, keeps_history = keeps_history](FieldRole role) {
+    if (role == FieldRole::Transient) return rates_valid_ && !fresh_rates;
+    if (role == FieldRole::StepState) return keeps_history;
+    return true;
+  };
   for (const auto& f : P.registry.fields()) {
     w.str(f.name);
     std::visit(
         [&](const auto& comps) {
           w.pod(static_cast<std::uint32_t>(comps.size()));
-          for (const auto* c : comps) w.vec(*c);
+          for (const auto* c : comps) {
+            if (needed(f.role))
+              w.vec(*c);
+            else
+              w.pod(std::uint64_t{0});
+          }
         },
         f.components);
   }
@@ -763,6 +782,8 @@ void Simulation<Dim>::load_state(CheckpointReader& r) {
           if (r.pod<std::uint32_t>() != comps.size()) r.fail("field " + f.name + " has another component count");
           for (auto* c : comps) {
             r.vec(*c);
+            // Saved empty: the next step writes it before it reads it.
+            if (c->empty() && f.role != FieldRole::State) c->resize(static_cast<std::size_t>(n));
             if (c->size() != n) r.fail("field " + f.name + " has the wrong length");
           }
         },

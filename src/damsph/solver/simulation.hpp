@@ -119,10 +119,10 @@ class Simulation {
   // live only inside an evaluation; the integrators carry the step-start
   // value), then restores the stored values bit for bit. For frame writers.
   void with_wall_state(const std::function<void()>& write);
-  // The complete state between two steps (every registered field, Transient
-  // rates included since symplectic and Beeman start a step from them;
-  // integrator memory, counters, floating bodies) into or out of a
-  // checkpoint. load_state expects a Simulation built from the same case.
+  // The complete state between two steps (every registered field the next
+  // step reads before writing it: the Transient rates where symplectic and
+  // Beeman start a step from them; integrator memory, counters, floating
+  // bodies) into or out of a checkpoint. load_state expects a Simulation built from the same case.
   void save_state(CheckpointWriter& w) const;
   void load_state(CheckpointReader& r);
   // What the last particle shift did (physics.shifting; zero without it).
