@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <random>
 #include <set>
+#include <tuple>
+
+#include <omp.h>
 
 #include "damsph/core/particles.hpp"
 #include "damsph/nsearch/cell_list.hpp"
@@ -248,3 +251,67 @@ void check_batched(std::uint32_t seed) {
 
 TEST(CellListBatched, SameNeighboursOrderAndBitsAsPlainTraversal2D) { check_batched<2>(11); }
 TEST(CellListBatched, SameNeighboursOrderAndBitsAsPlainTraversal3D) { check_batched<3>(12); }
+
+namespace {
+// Particles in [0, 1]^Dim with a kind each (every fifth a wall), binned by
+// `threads` threads; returns the permutation, per particle its neighbour
+// count (which reads the cell starts), and the threads that sorted.
+template <int Dim>
+std::tuple<std::vector<std::uint32_t>, std::vector<int>, int> binned(const std::array<std::vector<Real>, Dim>& x,
+                                                                     const std::vector<std::uint8_t>& kind,
+                                                                     int threads) {
+  Vec<Dim> lo, hi;
+  for (int d = 0; d < Dim; ++d) lo[d] = 0, hi[d] = 1;
+  CellList<Dim> cells(lo, hi, 0.05);
+  PositionsView<Dim> X;
+  for (int d = 0; d < Dim; ++d) X[d] = x[d];
+  std::vector<std::uint32_t> perm, cell;
+  omp_set_num_threads(threads);
+  cells.build(X, perm, cell, kind);
+  omp_set_num_threads(2);
+  std::vector<int> count(x[0].size(), 0);
+  for (std::size_t i = 0; i < x[0].size(); ++i)
+    cells.for_each_near_split(
+        X, Vec<Dim>{}, no_skip, true, [&](std::size_t, const Vec<Dim>&, Real) { ++count[i]; },
+        [&](std::size_t, const Vec<Dim>&, Real) { ++count[i]; });
+  return {perm, count, cells.sorted_by()};
+}
+}  // namespace
+
+// The parallel counting sort must give the serial one's permutation: on a
+// store sorted by the last build with particles moved since (the
+// steady state, a few strays per range), and on an unsorted store (so many
+// strays that one thread sorts).
+TEST(CellList, ParallelSortIsTheSerialSortBitForBit) {
+  const std::size_t n = 30000;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<Real> u(0, 1), step(-0.04, 0.04);
+  std::array<std::vector<Real>, 2> x;
+  for (auto& c : x) c.resize(n);
+  std::vector<std::uint8_t> kind(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (auto& c : x) c[i] = u(rng);
+    kind[i] = static_cast<std::uint8_t>(i % 5 == 0 ? Kind::Boundary : Kind::Fluid);
+  }
+  const auto [perm1, count1, by1] = binned<2>(x, kind, 1);
+  const auto [perm2, count2, by2] = binned<2>(x, kind, 2);
+  EXPECT_EQ(perm1, perm2) << "unsorted store";
+  EXPECT_EQ(count1, count2);
+  EXPECT_EQ(by2, 1);  // too many strays: one thread
+  // Sort the store by that permutation, then move every particle a little.
+  std::array<std::vector<Real>, 2> y;
+  std::vector<std::uint8_t> k2(n);
+  for (int d = 0; d < 2; ++d) y[d].resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < 2; ++d) y[d][i] = std::clamp<Real>(x[d][perm1[i]] + step(rng), 0, 1);
+    k2[i] = kind[perm1[i]];
+  }
+  const auto [perm3, count3, by3] = binned<2>(y, k2, 1);
+  const auto [perm4, count4, by4] = binned<2>(y, k2, 2);
+  EXPECT_EQ(perm3, perm4) << "sorted store, moved";
+  EXPECT_EQ(count3, count4);
+  EXPECT_EQ(by4, 2);
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < n; ++i) moved += perm3[i] != i;
+  EXPECT_GT(moved, n / 10);  // the second sort had work to do
+}

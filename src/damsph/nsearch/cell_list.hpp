@@ -14,7 +14,10 @@
 // never looks at a boundary particle: most of a wall's neighbours are walls.
 #pragma once
 
+#include <omp.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <span>
 #include <stdexcept>
@@ -71,8 +74,8 @@ class CellList {
   }
 
   // Bins the particles; `perm` receives new-to-old indices (sorted[i] =
-  // old[perm[i]]). `cell` is work space for the cell of each particle
-  // (computed in parallel; the counting sort itself is serial and cheap).
+  // old[perm[i]]): a stable counting sort, so within a cell the particles
+  // keep their order. `cell` is work space for the cell of each particle.
   // With `kind` (Kind per particle), fluid goes first, then the boundary
   // particles; without, one group.
   // `split`: the thread ranges the positions were written by.
@@ -81,20 +84,22 @@ class CellList {
     if (2 * cells_ >= (std::size_t{1} << 32) - 1) throw std::length_error("cell grid too large");
     const std::size_t n = x[0].size();
     groups_ = kind.empty() ? 1 : 2;
-    cell_start_.assign(groups_ * cells_ + 1, 0);
+    cell_start_.resize(groups_ * cells_ + 1);
     cell.resize(n);
-    const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
-    for_each_in_ranges(ThreadRanges::or_equal(split), n, [&](std::size_t i) {
-      cell[i] = static_cast<std::uint32_t>(cell_of(x, i) + (!kind.empty() && kind[i] != fluid ? cells_ : 0));
-    });
-    for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell[i] + 1];
-    for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
     perm.resize(n);
-    // Scatter with cell_start[c] as the fill cursor of cell c, then shift
-    // the cursors back to starts: no second array per cell.
-    for (std::size_t i = 0; i < n; ++i) perm[cell_start_[cell[i]]++] = static_cast<std::uint32_t>(i);
-    for (std::size_t c = cell_start_.size() - 1; c > 0; --c) cell_start_[c] = cell_start_[c - 1];
-    cell_start_[0] = 0;
+    const ThreadRanges& ranges = ThreadRanges::or_equal(split);
+    const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
+    auto bin = [&](std::size_t i) {
+      cell[i] = static_cast<std::uint32_t>(cell_of(x, i) + (!kind.empty() && kind[i] != fluid ? cells_ : 0));
+    };
+    sorted_by_ = 1;
+    if (omp_get_max_threads() == 1 || n < parallel_sort_from) {
+      for_each_in_ranges(ranges, n, bin);
+      sort_serial(perm, cell);
+    } else {
+      sort_parallel(perm, cell, ranges, bin);
+    }
+    cell_start_.back() = static_cast<std::uint32_t>(n);
     if constexpr (checks_enabled) check_binning(perm, cell, kind);
   }
 
@@ -209,16 +214,128 @@ class CellList {
     });
   }
 
-  std::size_t bytes() const { return cell_start_.capacity() * sizeof(std::uint32_t); }
+  // Threads that sorted the last build (1: serial, or too many strays).
+  int sorted_by() const { return sorted_by_; }
+
+  std::size_t bytes() const {
+    std::size_t b = cell_start_.capacity() * sizeof(std::uint32_t);
+    for (const auto& s : strays_) b += s.capacity() * sizeof(std::uint32_t);
+    return b;
+  }
 
  private:
+  // Below this many particles one thread sorts faster than a team pays for
+  // its barriers.
+  static constexpr std::size_t parallel_sort_from = 8192;
+
+  // The counting sort of `cell` on one thread: cell_start[c] as the fill
+  // cursor of cell c, then the cursors shifted back to starts (no second
+  // array per cell).
+  void sort_serial(std::vector<std::uint32_t>& perm, const std::vector<std::uint32_t>& cell) {
+    const std::size_t n = cell.size();
+    std::fill(cell_start_.begin(), cell_start_.end(), 0u);
+    for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell[i] + 1];
+    for (std::size_t c = 1; c < cell_start_.size(); ++c) cell_start_[c] += cell_start_[c - 1];
+    for (std::size_t i = 0; i < n; ++i) perm[cell_start_[cell[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t c = cell_start_.size() - 1; c > 0; --c) cell_start_[c] = cell_start_[c - 1];
+    cell_start_[0] = 0;
+  }
+
+  // The same sort on every thread, with no array per thread and cell. The
+  // store is sorted by cell from the last build and particles move less
+  // than a cell a step, so the cells of thread t's range are nearly those
+  // from the cell of its first particle to the next range's: thread t owns
+  // that interval of cells (its counts, starts and cursors in cell_start_)
+  // and every particle binned there. The few particles of its range that
+  // fall in another thread's interval are strays, listed in index order;
+  // the owner places the strays of earlier ranges, then its own, then the
+  // strays of later ones, so each cell keeps index order and perm is the
+  // serial sort's, bit for bit. A range with too many strays (an unsorted
+  // store: the first build, a removal) sends the whole sort to one thread.
+  template <class Bin>
+  void sort_parallel(std::vector<std::uint32_t>& perm, const std::vector<std::uint32_t>& cell,
+                     const ThreadRanges& ranges, Bin&& bin) {
+    const std::size_t n = cell.size(), total = cell_start_.size() - 1;
+    strays_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+    interval_sums_.resize(strays_.size());
+    std::atomic<bool> too_many{false};
+#pragma omp parallel
+    {
+      const int threads = omp_get_num_threads(), t = omp_get_thread_num();
+      const auto mine = ranges.range(t, threads, n);
+      for (std::size_t i = mine.lo; i < mine.hi; ++i) bin(i);
+#pragma omp barrier
+      // Thread k's interval starts at the cell of its range's first
+      // particle (kept non-decreasing): [bound(k), bound(k + 1)).
+      auto bound = [&](int k) {
+        if (k >= threads) return total;
+        std::size_t b = 0;
+        for (int j = 1; j <= k; ++j) {
+          const auto r = ranges.range(j, threads, n);
+          if (r.lo < r.hi) b = std::max<std::size_t>(b, cell[r.lo]);
+        }
+        return b;
+      };
+      const std::size_t c_lo = bound(t), c_hi = bound(t + 1);
+      auto owned = [&](std::uint32_t c) { return c >= c_lo && c < c_hi; };
+      std::fill(cell_start_.begin() + static_cast<std::ptrdiff_t>(c_lo),
+                cell_start_.begin() + static_cast<std::ptrdiff_t>(c_hi), 0u);
+      auto& strays = strays_[static_cast<std::size_t>(t)];
+      strays.clear();
+      const std::size_t cap = mine.hi - mine.lo < 64 ? 64 : (mine.hi - mine.lo) / 8;
+      for (std::size_t i = mine.lo; i < mine.hi; ++i) {
+        if (owned(cell[i]))
+          ++cell_start_[cell[i]];
+        else if (strays.size() < cap)
+          strays.push_back(static_cast<std::uint32_t>(i));
+        else
+          too_many.store(true, std::memory_order_relaxed);
+      }
+#pragma omp barrier
+      if (too_many.load(std::memory_order_relaxed)) {
+#pragma omp single
+        sort_serial(perm, cell);
+      } else {
+#pragma omp single nowait
+        sorted_by_ = threads;
+        const auto me = static_cast<std::size_t>(t), team = static_cast<std::size_t>(threads);
+        for (std::size_t j = 0; j < team; ++j)
+          if (j != me)
+            for (const auto i : strays_[j])
+              if (owned(cell[i])) ++cell_start_[cell[i]];
+        std::uint32_t sum = 0;  // counts to starts within the interval
+        for (std::size_t c = c_lo; c < c_hi; ++c) sum += std::exchange(cell_start_[c], sum);
+        interval_sums_[me] = sum;
+#pragma omp barrier
+        std::uint32_t offset = 0;
+        for (std::size_t j = 0; j < me; ++j) offset += interval_sums_[j];
+        for (std::size_t c = c_lo; c < c_hi; ++c) cell_start_[c] += offset;
+        auto place = [&](std::uint32_t i) {
+          if (owned(cell[i])) perm[cell_start_[cell[i]]++] = i;
+        };
+        for (std::size_t j = 0; j < me; ++j)
+          for (const auto i : strays_[j]) place(i);
+        for (std::size_t i = mine.lo; i < mine.hi; ++i) place(static_cast<std::uint32_t>(i));
+        for (std::size_t j = me + 1; j < team; ++j)
+          for (const auto i : strays_[j]) place(i);
+        // Each cursor now holds the next cell's start; the interval's first
+        // start is the offset.
+        for (std::size_t c = c_hi; c-- > c_lo + 1;) cell_start_[c] = cell_start_[c - 1];
+        if (c_hi > c_lo) cell_start_[c_lo] = offset;
+      }
+    }
+  }
+
   Vec<Dim> lo_;
   Real radius_, inv_cell_;
   int split_;
   std::array<std::int64_t, Dim> n_{}, stride_{};
-  std::size_t cells_ = 1;                  // cells in the grid
-  std::size_t groups_ = 1;                 // 2: fluid and boundary binned apart
-  std::vector<std::uint32_t> cell_start_;  // groups_ * cells_ + 1 starts
+  std::size_t cells_ = 1;                           // cells in the grid
+  std::size_t groups_ = 1;                          // 2: fluid and boundary binned apart
+  std::vector<std::uint32_t> cell_start_;           // groups_ * cells_ + 1 starts
+  std::vector<std::vector<std::uint32_t>> strays_;  // per thread (sort_parallel)
+  std::vector<std::uint32_t> interval_sums_;        // per thread (sort_parallel)
+  int sorted_by_ = 1;
 };
 
 // O(N^2) twin of CellList with the same query, for tests and debugging.
