@@ -250,8 +250,8 @@ class CellList {
   // fall in another thread's interval are strays, listed in index order;
   // the owner places the strays of earlier ranges, then its own, then the
   // strays of later ones, so each cell keeps index order and perm is the
-  // serial sort's, bit for bit. A range with too many strays (an unsorted
-  // store: the first build, a removal) sends the whole sort to one thread.
+  // serial sort's, bit for bit. A range with too many strays (a store not
+  // sorted by cell: the first build) sends the whole sort to one thread.
   template <class Bin>
   void sort_parallel(std::vector<std::uint32_t>& perm, const std::vector<std::uint32_t>& cell,
                      const ThreadRanges& ranges, Bin&& bin) {
