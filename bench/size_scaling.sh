@@ -23,7 +23,8 @@ export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
-# Spacings: the case's own dx scaled by (N_case / N)^(1/dim).
+# Spacings: the case's own dx scaled by (N_case / N)^(1/dim); the water is
+# filled to the nearest whole number of layers (a cost figure, not a result).
 declare -A file=([2d]=val2d_130k [3d]=dambreak3d)
 declare -A spacings=([2d]="0.0143 0.00452 0.00143" [3d]="0.0102 0.00595 0.00375")
 
@@ -35,7 +36,7 @@ for c in $cases; do
     out="$work/run"
     rm -rf "$out"
     OMP_NUM_THREADS="$threads" "$bin" run "$here/cases/${file[$c]}.toml" --out "$out" --threads "$threads" --quiet \
-      --set particles.dx="$dx" --set time.max_steps="$steps" --set output.frame_interval=0 >/dev/null 2>"$work/err" ||
+      --set particles.dx="$dx" --set particles.fill=nearest --set time.max_steps="$steps" --set output.frame_interval=0 >/dev/null 2>"$work/err" ||
       { cat "$work/err" >&2; exit 1; }
     python3 - "$out/summary.json" "$c" "$dx" <<'PY' | tee -a "$rows"
 import json, sys

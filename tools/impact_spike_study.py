@@ -29,6 +29,7 @@ max = [0.6, 0.3]
 dx = {dx}
 lattice = "cartesian"
 h_over_dx = 1.3
+fill = "nearest"
 [boundary]
 model = "mdbc"
 [physics]

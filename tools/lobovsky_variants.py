@@ -44,7 +44,7 @@ def run(exe, out, dx, variant):
     if os.path.exists(summary) and json.load(open(summary)).get("status") == "completed":
         return
     args = [exe, "run", CASE, "--out", folder, "--threads", "1", "--quiet", "--set", f"particles.dx={dx}",
-            "--set", f"time.end={END}", "--set", "output.frame_interval=0"]
+            "--set", "particles.fill=nearest", "--set", f"time.end={END}", "--set", "output.frame_interval=0"]
     for s in VARIANTS[variant]:
         args += ["--set", s]
     print(" ".join(args), flush=True)

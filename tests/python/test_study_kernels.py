@@ -14,7 +14,7 @@ exe, src = sys.argv[1], sys.argv[2]
 with tempfile.TemporaryDirectory() as d:
     out = os.path.join(d, "ks")
     r = subprocess.run([exe, "study", "kernels", os.path.join(src, "cases/2d/dam_break_1a.toml"), "--out", out,
-                        "--set", "particles.dx=0.04"], capture_output=True, text=True)
+                        "--set", "particles.dx=0.04", "--set", "particles.fill=nearest"], capture_output=True, text=True)
     check(r.returncode == 0, f"exit code 0 (got {r.returncode}: {r.stderr[-300:]})")
     rows = list(csv.DictReader(open(os.path.join(out, "kernel_study.csv"))))
     check([x["kernel"] for x in rows] == ["wendland", "cubic_spline", "quadratic", "gaussian"], "one run per kernel")

@@ -312,7 +312,7 @@ max = [1.0, 1.0, 1.0]
 min = [0.0, 0.0, 0.0]
 max = [1.0, 1.0, 0.9]
 [particles]
-dx = 0.0009
+dx = 0.001
 )");
   for (const std::string cmd : {"check", "run --quiet", "geometry"}) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -325,9 +325,9 @@ dx = 0.0009
     EXPECT_LT(seconds, 1.0) << cmd << " took " << seconds << " s: it must not build the particles";
     EXPECT_FALSE(fs::exists(dir / "out"));
   }
-  // 1.23e9 fluid particles from the water's volume (0.81 m^3 / dx^3).
+  // 9e8 fluid particles from the water's volume (0.9 m^3 / dx^3), and the walls.
   const auto r = run("check " + file.string());
-  EXPECT_NE(r.output.find("# memory estimate: 1"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("# memory estimate: 9"), std::string::npos) << r.output;
 }
 
 TEST(Cli, CheckPrintsTheMemoryEstimate) {
@@ -354,32 +354,57 @@ TEST(Cli, SetErrorsSayTheyCameFromSet) {
   EXPECT_NE(r.output.find("--set time.cfl=2: 'time.cfl'"), std::string::npos) << r.output;
 }
 
-// A water depth that is not a whole number of spacings is filled with the
-// nearest whole number: said with the filled depth, the volume change and
-// the sizes that would fill exactly (0.105 m at dx 0.01 m: 10 or 11 layers).
-TEST(Cli, RoundedWaterDepthIsSaidWithTheNearestExactSizes) {
+// A water depth that is not a whole number of spacings cannot hold the
+// case's depth and mass with particles of one mass: refused by default with
+// the sizes that fit (0.106 m at dx 0.01 m: 0.1 or 0.11 m, or another dx),
+// nothing written; particles.fill = "nearest" fills 11 layers and says so.
+TEST(Cli, RoundedWaterDepthIsRefusedWithTheNearestExactSizes) {
   const auto dir = damsph::test::temp_dir("cli");
   std::string text(kTiny);
   text.replace(text.find("max = [0.1, 0.1]"), 16, "max = [0.1, 0.106]");
-  text += "[wet_bed]\ndepth = 0.015\n";
   const auto file = damsph::test::write_text(dir / "r.toml", text);
-  const auto r = run("check " + file.string());
+  auto r = run("check " + file.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(file.string() +
+                          ":7: 'fluid[0]': fluid[0] is not a whole number of particle spacings (dx "
+                          "= 0.01 m): z 0.106 m = 10.6 spacings (nearest fill: 11 layers = 0.11 m; exact: 0.1 or 0.11 "
+                          "m, or dx = 0.0106 or 0.009636 m); the nearest fill's water volume is +3.8 % of the case's; "
+                          "give sizes or a spacing that fit, or set particles.fill = \"nearest\""),
+            std::string::npos)
+      << r.output;
+  const auto out = dir / "out";
+  r = run("run " + file.string() + " --out " + out.string() + " --quiet");
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out)) << "a refused case writes nothing";
+
+  // The wet bed likewise, over the whole tank floor; a spacing that fits is accepted.
+  std::string bed(kTiny);
+  bed += "[wet_bed]\ndepth = 0.015\n";
+  const auto bed_file = damsph::test::write_text(dir / "b.toml", bed);
+  r = run("check " + bed_file.string());
+  EXPECT_EQ(r.code, 2) << r.output;
+  EXPECT_NE(r.output.find(":16: 'wet_bed.depth': the wet bed is not a whole number of particle spacings (dx = 0.01 "
+                          "m): z 0.015 m = 1.5 spacings"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(run("check " + bed_file.string() + " --set particles.dx=0.005").code, 0);
+
+  r = run("check " + file.string() + " --set particles.fill=nearest");
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("warning: fluid[0] (line 7) is not a whole number of particle spacings (dx = 0.01 m): z "
-                          "0.106 m filled as 11 layers = 0.11 m (exact: 0.1 or 0.11 m, or dx = 0.009636 m); its "
-                          "water volume is +3.8 % of the case's"),
+                          "0.106 m = 10.6 spacings (nearest fill: 11 layers = 0.11 m; exact: 0.1 or 0.11 m, or dx = "
+                          "0.0106 or 0.009636 m); the nearest fill's water volume is +3.8 % of the case's"),
             std::string::npos)
       << r.output;
-  EXPECT_NE(r.output.find("warning: the wet bed is not a whole number of particle spacings (dx = 0.01 m): z 0.015 m "
-                          "filled as 2 layers = 0.02 m"),
-            std::string::npos)
-      << r.output;
+  EXPECT_NE(r.output.find("fill = \"nearest\""), std::string::npos) << "the resolved case says the rule";
 }
 
 // Allowed but probably not meant: warned by check and in the run's log.
 TEST(Cli, CheckAndRunWarnAboutSuspiciousSetUps) {
   const auto dir = damsph::test::temp_dir("cli");
-  const auto file = damsph::test::write_text(dir / "w.toml", std::string(kTiny) + R"([[fluid]]
+  std::string tiny(kTiny);
+  tiny.replace(tiny.find("dx = 0.01\n"), 10, "dx = 0.01\nfill = \"nearest\"\n");
+  const auto file = damsph::test::write_text(dir / "w.toml", tiny + R"([[fluid]]
 min = [0.3, 0.0]
 max = [0.305, 0.05]
 [[obstacle]]
@@ -395,9 +420,9 @@ at = [0.155, 0.05]
   const auto r = run("check " + file.string());
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("warning: probe 'p1' lies inside obstacle 'gate'"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("warning: fluid[1] (line 16) is not a whole number of particle spacings (dx = 0.01 m): x "
-                          "0.005 m filled as 1 layer = 0.01 m (exact: 0 or 0.01 m, or dx = 0.005 m); its water "
-                          "volume is +100.0 % of the case's"),
+  EXPECT_NE(r.output.find("warning: fluid[1] (line 17) is not a whole number of particle spacings (dx = 0.01 m): x "
+                          "0.005 m = 0.5 spacings (nearest fill: 1 layer = 0.01 m; exact: 0 or 0.01 m, or dx = "
+                          "0.005 m); the nearest fill's water volume is +100.0 % of the case's"),
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("warning: obstacle 'gate' moves out of the tank (from t = 0.01 s)"), std::string::npos)

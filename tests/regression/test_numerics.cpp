@@ -100,8 +100,9 @@ struct EnergyCase {
 class EnergyTest : public ::testing::TestWithParam<EnergyCase> {};
 
 TEST_P(EnergyTest, DamBreakTotalEnergyWithinOnePercentOverOneSecond) {
-  std::vector<std::string> sets{"particles.dx=0.02", "time.integrator=" + GetParam().first, "time.end=2.0",
-                                "boundary.model=" + GetParam().second};
+  // dx = 0.02 m fills the 4.65 m x 0.25 m column to the nearest whole layer.
+  std::vector<std::string> sets{"particles.dx=0.02", "particles.fill=nearest", "time.integrator=" + GetParam().first,
+                                "time.end=2.0", "boundary.model=" + GetParam().second};
   if (!GetParam().extra.empty()) sets.push_back(GetParam().extra);
   const auto c = read_case((test::source_dir() / "cases/2d/dam_break_1a.toml").string(), sets);
   Simulation<2> sim(c);

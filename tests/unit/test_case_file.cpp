@@ -81,9 +81,11 @@ TEST(CaseFile, ResolvedCaseReadsBackIdentically) {
 }
 
 TEST(CaseFile, OverridesReplaceAnyKey) {
-  const auto c = test::case_from_text(kGood, {"particles.dx=0.005", "fluid[0].max=[0.3, 0.1]",
-                                              "physics.viscosity.alpha=0.02", "particles.lattice=staggered"});
+  const auto c =
+      test::case_from_text(kGood, {"particles.dx=0.005", "fluid[0].max=[0.3, 0.1]", "physics.viscosity.alpha=0.02",
+                                   "particles.lattice=staggered", "particles.fill=nearest"});
   EXPECT_DOUBLE_EQ(c.particles.dx, 0.005);
+  EXPECT_EQ(c.particles.fill, FillRule::Nearest);
   EXPECT_DOUBLE_EQ(c.fluid[0].box.hi[0], 0.3);
   EXPECT_DOUBLE_EQ(c.physics.viscosity.alpha, 0.02);
   EXPECT_EQ(c.particles.lattice, Lattice::Staggered);

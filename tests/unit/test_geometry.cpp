@@ -2,6 +2,10 @@
 // open sides), hydrostatic initial density.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
+#include <cmath>
+
 #include "damsph/geometry/setup.hpp"
 #include "damsph/physics/eos.hpp"
 #include "test_util.hpp"
@@ -147,4 +151,66 @@ TEST(TankWalls, GhostNodesMirrorThroughFacesAndCorners) {
   EXPECT_DOUBLE_EQ(floor_p[1] + g1[1], 0.015);  // mirrored through z = 0
   EXPECT_DOUBLE_EQ(corner[0] + g2[0], 0.005);   // through the corner point
   EXPECT_DOUBLE_EQ(corner[1] + g2[1], 0.025);
+}
+
+// With particles of one mass, a block holds the case's water only when each
+// side is a whole number of lattice spacings: then the fluid's mass is
+// rho0 x the blocks' volume exactly; every other depth is refused, so no case
+// runs with another amount of water than it says.
+TEST(Setup, WaterBlocksHoldExactlyTheCasesMassOrAreRefused) {
+  const std::string head = R"(
+[case]
+name = "fill"
+dimension = 2
+[tank]
+min = [0.0, 0.0]
+max = [1.0, 0.5]
+[[fluid]]
+min = [0.0, 0.0]
+max = [0.3, DEPTH]
+[particles]
+dx = 0.01
+lattice = "LATTICE"
+)";
+  for (const std::string lattice : {"cartesian", "staggered"}) {
+    // The staggered lattice's cells are a = dx sqrt(2) wide: 0.01 sqrt(2) fits 0.3 m nowhere,
+    // so its spacing is chosen to make a = 0.01 m.
+    const Real a = 0.01;
+    int accepted = 0, refused = 0;
+    for (int k = 50; k <= 150; k += 3) {
+      const Real depth = 0.001 * k;
+      std::string text = head;
+      text.replace(text.find("DEPTH"), 5, fmt::format("{}", depth));
+      text.replace(text.find("LATTICE"), 7, lattice);
+      if (lattice == "staggered")
+        text.replace(text.find("dx = 0.01"), 9, fmt::format("dx = {:.17g}", a / std::sqrt(2.0)));
+      CaseConfig c;
+      try {
+        c = test::case_from_text(text);
+      } catch (const CaseError& e) {
+        ++refused;
+        EXPECT_EQ(e.key(), "fluid[0]") << e.what();
+        EXPECT_NE(std::string(e.what()).find("particles.fill = \"nearest\""), std::string::npos) << e.what();
+        EXPECT_GT(std::abs(depth / a - std::round(depth / a)), 1e-6) << "a whole number of layers is refused";
+        continue;
+      }
+      ++accepted;
+      Particles<2> P;
+      build_particles<2>(c, P);
+      std::size_t fluid = 0;
+      Real top = 0;
+      for (std::size_t i = 0; i < P.size(); ++i)
+        if (P.is_fluid(i)) {
+          ++fluid;
+          top = std::max(top, P.x[1][i]);
+        }
+      EXPECT_NEAR(static_cast<double>(fluid) * P.mass, c.physics.rho0 * 0.3 * depth,
+                  1e-9 * c.physics.rho0 * 0.3 * depth)
+          << lattice << " depth " << depth;
+      // The top row lies half a row spacing below the surface: a/2 (Cartesian), a/4 (staggered).
+      EXPECT_NEAR(depth - top, lattice == "cartesian" ? a / 2 : a / 4, 1e-9) << lattice << " depth " << depth;
+    }
+    EXPECT_EQ(accepted, 4) << lattice;  // 0.05 (k = 50), 0.08, 0.11, 0.14
+    EXPECT_EQ(refused, 30) << lattice;
+  }
 }

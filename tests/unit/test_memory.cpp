@@ -29,11 +29,14 @@ void expect_close_to_the_built_case(const std::string& rel, const std::vector<st
 }  // namespace
 
 TEST(MemoryEstimate, MatchesTheBuiltParticles) {
-  expect_close_to_the_built_case<2>("cases/2d/dam_break_1a.toml", {"particles.dx=0.02"});
-  expect_close_to_the_built_case<2>("cases/2d/obstacle_triangle.toml", {"particles.dx=0.02"});
-  expect_close_to_the_built_case<2>("cases/2d/dam_break_1a.toml", {"particles.dx=0.02", "boundary.model=mdbc"});
-  expect_close_to_the_built_case<2>("cases/2d/dam_break_1a.toml", {"particles.dx=0.02", "boundary.model=repulsive"});
-  expect_close_to_the_built_case<3>("cases/3d/collapse.toml", {"particles.dx=0.02"});
+  // Coarse spacings that do not fit the water in whole layers: filled to the nearest.
+  const std::string near = "particles.fill=nearest";
+  expect_close_to_the_built_case<2>("cases/2d/dam_break_1a.toml", {"particles.dx=0.02", near});
+  expect_close_to_the_built_case<2>("cases/2d/obstacle_triangle.toml", {"particles.dx=0.02", near});
+  expect_close_to_the_built_case<2>("cases/2d/dam_break_1a.toml", {"particles.dx=0.02", "boundary.model=mdbc", near});
+  expect_close_to_the_built_case<2>("cases/2d/dam_break_1a.toml",
+                                    {"particles.dx=0.02", "boundary.model=repulsive", near});
+  expect_close_to_the_built_case<3>("cases/3d/collapse.toml", {"particles.dx=0.02", near});
 }
 
 TEST(MemoryEstimate, OptionsThatAddFieldsCostMore) {

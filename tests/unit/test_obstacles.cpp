@@ -240,6 +240,7 @@ center = [1.3, 0.3, 0.2]
 radius = 0.05
 [particles]
 dx = 0.02
+fill = "nearest"  # the tank's 0.61 m width is 30.5 spacings
 )");
   ASSERT_EQ(c.obstacles.size(), 4u);
   EXPECT_EQ(c.obstacles[0].name, "col_1");

@@ -53,6 +53,9 @@ struct FluidBlock {
 };
 
 enum class Lattice { Cartesian, Staggered };
+// A water block whose sides are not whole numbers of spacings: refused with
+// the sizes that fit (exact), or filled with the nearest whole number and warned.
+enum class FillRule { Exact, Nearest };
 enum class IntegratorKind { PredictorCorrector, Symplectic, Verlet, Beeman };
 enum class KernelKind { Wendland, CubicSpline, Quadratic, Gaussian };
 enum class ViscosityKind { Artificial, Laminar, LaminarSps, Riemann };
@@ -128,6 +131,7 @@ struct ParticlesConfig {
   Real dx = 0;  // particle spacing, m
   Lattice lattice = Lattice::Cartesian;
   Real h_over_dx = 1.3;  // smoothing length coefficient
+  FillRule fill = FillRule::Exact;
 };
 
 struct BoundaryConfig {
@@ -207,6 +211,7 @@ struct CaseConfig {
   std::vector<ProbeConfig> probes;
   std::vector<SensorConfig> sensors;
   Real wet_bed_depth = 0;  // m above the tank floor, outside fluid blocks
+  int wet_bed_line = 0;    // of [wet_bed], for errors
   ParticlesConfig particles;
   BoundaryConfig boundary;
   PhysicsConfig physics;

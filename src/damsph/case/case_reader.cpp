@@ -17,11 +17,13 @@
 
 #include "damsph/case/case_config.hpp"
 #include "damsph/case/case_schema.hpp"
+#include "damsph/geometry/setup.hpp"
 #include "damsph/geometry/stl.hpp"
 
 namespace damsph {
 
 const char* name_of(Lattice v) { return v == Lattice::Cartesian ? "cartesian" : "staggered"; }
+const char* name_of(FillRule v) { return v == FillRule::Exact ? "exact" : "nearest"; }
 const char* name_of(IntegratorKind v) {
   switch (v) {
     case IntegratorKind::PredictorCorrector: return "predictor_corrector";
@@ -850,6 +852,7 @@ void read_wet_bed(Section& top, CaseConfig& c) {
   const int vz = c.dimension - 1;
   if (auto ws = top.sub("wet_bed")) {
     c.wet_bed_depth = ws->real("depth", 0.0, 0, component(c.tank.interior.hi, vz) - component(c.tank.interior.lo, vz));
+    c.wet_bed_line = source_line(ws->table());
     ws->finish();
   }
   if (c.fluid.empty() && c.wet_bed_depth <= 0)
@@ -868,10 +871,19 @@ void read_particles(Section& top, CaseConfig& c) {
   c.particles.lattice =
       ps->choice<Lattice>("lattice", Lattice::Cartesian, choices({Lattice::Cartesian, Lattice::Staggered}));
   c.particles.h_over_dx = ps->real("h_over_dx", 1.3, 0.5, 3.0);
+  c.particles.fill = ps->choice<FillRule>("fill", FillRule::Exact, choices({FillRule::Exact, FillRule::Nearest}));
   ps->finish();
   double count = 1;
   for (int d = 0; d < c.dimension; ++d) count *= (component(tank.hi, d) - component(tank.lo, d)) / c.particles.dx + 4;
   if (count > 2e9) ps->fail("dx", fmt::format("spacing too fine: up to {:.3g} particles in the tank", count));
+  // A block filled to the nearest whole number of layers holds another depth
+  // and mass of water than the case says: refused unless asked for.
+  if (c.particles.fill == FillRule::Exact)
+    for (const auto& m : fill_mismatches(c))
+      throw CaseError(c.file, m.line, m.key,
+                      fmt::format("{} {}; give sizes or a spacing that fit, or set particles.fill = \"nearest\" to "
+                                  "fill the nearest whole number of layers",
+                                  m.what, m.detail));
 }
 
 // [boundary]: the wall model, its layers and the repulsive walls' force law.
@@ -1348,8 +1360,8 @@ std::string resolved_case_toml(const CaseConfig& c) {
     s += fmt::format("[[fluid]]\nmin = {}  # m\nmax = {}  # m\n\n", vec_str(b.box.lo, dim), vec_str(b.box.hi, dim));
   for (const auto& placed : c.obstacles) s += obstacle_toml(placed, dim);
   s += fmt::format("[wet_bed]\ndepth = {}  # m\n\n", c.wet_bed_depth);
-  s += fmt::format("[particles]\ndx = {}  # m\nlattice = \"{}\"\nh_over_dx = {}\n\n", c.particles.dx,
-                   name_of(c.particles.lattice), c.particles.h_over_dx);
+  s += fmt::format("[particles]\ndx = {}  # m\nlattice = \"{}\"\nh_over_dx = {}\nfill = \"{}\"\n\n", c.particles.dx,
+                   name_of(c.particles.lattice), c.particles.h_over_dx, name_of(c.particles.fill));
   s += fmt::format("[boundary]\nmodel = \"{}\"\nlayers = {}\nlayout = \"{}\"\n", name_of(c.boundary.model),
                    c.boundary.layers, name_of(c.boundary.layout));
   s += fmt::format(

@@ -40,7 +40,7 @@ inline const std::vector<SchemaSection>& case_schema() {
                     "array",  "offsets", "motion", "motion_axis", "floating",  "density", "mass"}},
       {"obstacle.array", {"count", "spacing", "angle"}},
       {"wet_bed", {"depth"}},
-      {"particles", {"dx", "lattice", "h_over_dx"}},
+      {"particles", {"dx", "lattice", "h_over_dx", "fill"}},
       {"boundary",
        {"model", "layers", "layout", "spacing_ratio", "cutoff_ratio", "strength", "depth_coefficient",
         "impact_coefficient"}},

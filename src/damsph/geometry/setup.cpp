@@ -545,38 +545,51 @@ bool SolidInterior<Dim>::contains(const Vec<Dim>& x, const std::vector<BodyPose<
   return false;
 }
 
-namespace {
-// A block whose sides are not whole numbers of lattice spacings is filled
-// with the nearest whole number (count_nodes): its water volume and depth
-// differ from the case's. Said with the filled size and the nearest sizes
-// that fill exactly, so the change is never silent.
-template <int Dim>
-void fill_warning(const std::string& what, const std::array<Real, 3>& extent, const CaseConfig& c,
-                  std::vector<std::string>& w) {
+std::vector<FillMismatch> fill_mismatches(const CaseConfig& c) {
+  const int dim = c.dimension;
   const Real dx = c.particles.dx;
-  const Real a = c.particles.lattice == Lattice::Cartesian ? dx : dx * std::pow(2.0, 1.0 / Dim);
-  const char* axes = Dim == 2 ? "xz" : "xyz";
-  Real given = 1, filled = 1;
-  std::string sides;
-  for (int d = 0; d < Dim; ++d) {
-    const Real t = component(extent, d);
-    const long n = count_nodes(0, t, a);
-    given *= t;
-    filled *= static_cast<Real>(n) * a;
-    if (std::abs(static_cast<Real>(n) * a - t) <= 1e-6 * a) continue;
-    const long lo = static_cast<long>(std::floor(t / a)), hi = lo + 1;
-    sides += fmt::format("{}{} {:.4g} m filled as {} layer{} = {:.4g} m (exact: {:.4g} or {:.4g} m, or dx = {:.4g} m)",
-                         sides.empty() ? "" : "; ", axes[d], t, n, n == 1 ? "" : "s", static_cast<Real>(n) * a,
-                         static_cast<Real>(lo) * a, static_cast<Real>(hi) * a,
-                         dx * t / (static_cast<Real>(std::max(1L, n)) * a));
+  const Real a = c.particles.lattice == Lattice::Cartesian ? dx : dx * std::pow(2.0, 1.0 / dim);
+  const char* axes = dim == 2 ? "xz" : "xyz";
+  std::vector<FillMismatch> out;
+  auto check = [&](std::string what, std::string key, int line, const std::array<Real, 3>& extent) {
+    Real given = 1, filled = 1;
+    std::string sides;
+    for (int d = 0; d < dim; ++d) {
+      const Real t = component(extent, d);
+      const long n = count_nodes(0, t, a);
+      given *= t;
+      filled *= static_cast<Real>(n) * a;
+      if (std::abs(static_cast<Real>(n) * a - t) <= 1e-6 * a) continue;
+      const long lo = static_cast<long>(std::floor(t / a)), hi = lo + 1;
+      const std::string dx_lo = lo > 0 ? fmt::format("{:.4g} or ", dx * t / (static_cast<Real>(lo) * a)) : "";
+      sides += fmt::format(
+          "{}{} {:.4g} m = {:.4g} spacings (nearest fill: {} layer{} = {:.4g} m; exact: {:.4g} or "
+          "{:.4g} m, or dx = {}{:.4g} m)",
+          sides.empty() ? "" : "; ", axes[d], t, t / a, n, n == 1 ? "" : "s", static_cast<Real>(n) * a,
+          static_cast<Real>(lo) * a, static_cast<Real>(hi) * a, dx_lo, dx * t / (static_cast<Real>(hi) * a));
+    }
+    if (sides.empty()) return;
+    out.push_back({std::move(what), std::move(key), line,
+                   fmt::format("is not a whole number of particle spacings (dx = {} m): {}; the nearest fill's water "
+                               "volume is {:+.1f} % of the case's",
+                               dx, sides, given > 0 ? 100 * (filled / given - 1) : 0.0)});
+  };
+  for (std::size_t i = 0; i < c.fluid.size(); ++i) {
+    const auto& b = c.fluid[i].box;
+    std::array<Real, 3> extent{};
+    for (int d = 0; d < dim; ++d) component(extent, d) = b.hi[d] - b.lo[d];
+    check(fmt::format("fluid[{}]", i), fmt::format("fluid[{}]", i), c.fluid[i].line, extent);
   }
-  if (sides.empty()) return;
-  w.push_back(
-      fmt::format("{} is not a whole number of particle spacings (dx = {} m): {}; its water volume is {:+.1f} % "
-                  "of the case's",
-                  what, dx, sides, given > 0 ? 100 * (filled / given - 1) : 0.0));
+  if (c.wet_bed_depth > 0) {
+    std::array<Real, 3> extent{};
+    for (int d = 0; d < dim; ++d) component(extent, d) = c.tank.interior.hi[d] - c.tank.interior.lo[d];
+    component(extent, dim - 1) = c.wet_bed_depth;
+    check("the wet bed", "wet_bed.depth", c.wet_bed_line, extent);
+  }
+  return out;
 }
 
+namespace {
 template <int Dim>
 void warnings_dim(const CaseConfig& c, std::vector<std::string>& w) {
   for (const auto& p : c.probes) {
@@ -586,18 +599,9 @@ void warnings_dim(const CaseConfig& c, std::vector<std::string>& w) {
       if (obstacle_distance<Dim>(o, x) < 0)
         w.push_back(fmt::format("probe '{}' lies inside obstacle '{}': it will read no water", p.name, o.name));
   }
-  for (std::size_t i = 0; i < c.fluid.size(); ++i) {
-    const auto& b = c.fluid[i].box;
-    std::array<Real, 3> extent{};
-    for (int d = 0; d < Dim; ++d) component(extent, d) = b.hi[d] - b.lo[d];
-    fill_warning<Dim>(fmt::format("fluid[{}] (line {})", i, c.fluid[i].line), extent, c, w);
-  }
-  if (c.wet_bed_depth > 0) {
-    std::array<Real, 3> extent{};
-    for (int d = 0; d < Dim; ++d) component(extent, d) = c.tank.interior.hi[d] - c.tank.interior.lo[d];
-    component(extent, Dim - 1) = c.wet_bed_depth;
-    fill_warning<Dim>("the wet bed", extent, c, w);
-  }
+  // Reached only with particles.fill = "nearest": the reader refuses these otherwise.
+  for (const auto& m : fill_mismatches(c))
+    w.push_back(fmt::format("{}{} {}", m.what, m.line > 0 ? fmt::format(" (line {})", m.line) : "", m.detail));
   const Box dom = particle_domain<Dim>(c);
   for (const auto& o : c.obstacles) {
     if (o.motion.empty()) continue;
