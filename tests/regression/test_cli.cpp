@@ -368,10 +368,14 @@ TEST(Cli, RoundedWaterDepthIsRefusedWithTheNearestExactSizes) {
   EXPECT_NE(r.output.find(file.string() +
                           ":7: 'fluid[0]': fluid[0] is not a whole number of particle spacings (dx "
                           "= 0.01 m): z 0.106 m = 10.6 spacings (nearest fill: 11 layers = 0.11 m; exact: 0.1 or 0.11 "
-                          "m, or dx = 0.0106 or 0.009636 m); the nearest fill's water volume is +3.8 % of the case's; "
+                          "m, or for this side dx = 0.0106 or 0.00963636364 m); the nearest fill's water volume is "
+                          "+3.8 % of the case's; "
                           "give sizes or a spacing that fit, or set particles.fill = \"nearest\""),
             std::string::npos)
       << r.output;
+  // The offered depths, as printed, are accepted.
+  for (const std::string depth : {"0.1", "0.11"})
+    EXPECT_EQ(run("check " + file.string() + " --set fluid[0].max=[0.1," + depth + "]").code, 0) << depth;
   const auto out = dir / "out";
   r = run("run " + file.string() + " --out " + out.string() + " --quiet");
   EXPECT_EQ(r.code, 2) << r.output;
@@ -391,10 +395,11 @@ TEST(Cli, RoundedWaterDepthIsRefusedWithTheNearestExactSizes) {
 
   r = run("check " + file.string() + " --set particles.fill=nearest");
   EXPECT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(r.output.find("warning: fluid[0] (line 7) is not a whole number of particle spacings (dx = 0.01 m): z "
-                          "0.106 m = 10.6 spacings (nearest fill: 11 layers = 0.11 m; exact: 0.1 or 0.11 m, or dx = "
-                          "0.0106 or 0.009636 m); the nearest fill's water volume is +3.8 % of the case's"),
-            std::string::npos)
+  EXPECT_NE(
+      r.output.find("warning: fluid[0] (line 7) is not a whole number of particle spacings (dx = 0.01 m): z "
+                    "0.106 m = 10.6 spacings (nearest fill: 11 layers = 0.11 m; exact: 0.1 or 0.11 m, or for this "
+                    "side dx = 0.0106 or 0.00963636364 m); the nearest fill's water volume is +3.8 % of the case's"),
+      std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("fill = \"nearest\""), std::string::npos) << "the resolved case says the rule";
 }
@@ -421,8 +426,8 @@ at = [0.155, 0.05]
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_NE(r.output.find("warning: probe 'p1' lies inside obstacle 'gate'"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("warning: fluid[1] (line 17) is not a whole number of particle spacings (dx = 0.01 m): x "
-                          "0.005 m = 0.5 spacings (nearest fill: 1 layer = 0.01 m; exact: 0 or 0.01 m, or dx = "
-                          "0.005 m); the nearest fill's water volume is +100.0 % of the case's"),
+                          "0.005 m = 0.5 spacings (nearest fill: 1 layer = 0.01 m; exact: 0 or 0.01 m, or for this "
+                          "side dx = 0.005 m); the nearest fill's water volume is +100.0 % of the case's"),
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("warning: obstacle 'gate' moves out of the tank (from t = 0.01 s)"), std::string::npos)

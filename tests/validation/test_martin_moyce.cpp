@@ -7,6 +7,7 @@
 // practice (the Lethe comparison of these data), the model's time is shifted
 // by the release lag dT = 0.175; the shifted front must agree within 5 % for
 // 0.8 <= T <= 2.5. The unshifted errors are printed too (about +10-15 %).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -101,7 +102,7 @@ FrontResult front_errors(const std::vector<std::string>& sets, bool print) {
 
 TEST(MartinMoyce, MM_TEST_NAME) {
   auto c0 = read_case((test::source_dir() / "cases/2d/collapse_martin_moyce.toml").string());
-  const auto r = front_errors({"time.end=0.16", "particles.dx=" + std::to_string(c0.particles.dx / kRefine)}, true);
+  const auto r = front_errors({"time.end=0.16", fmt::format("particles.dx={:.17g}", c0.particles.dx / kRefine)}, true);
   std::printf("worst front error for 0.8 <= T <= 2.5: %.2f %% with the release lag, %.2f %% without\n", 100 * r.worst,
               100 * r.worst_unshifted);
   EXPECT_LT(r.worst, kBound);
@@ -117,7 +118,10 @@ class MartinMoyceOptions : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(MartinMoyceOptions, FrontWithinTolerance) {
   const double dx = 0.05715 / 30;
-  const auto r = front_errors({"time.end=0.16", "particles.dx=" + std::to_string(dx), GetParam()}, false);
+  std::vector<std::string> sets{"time.end=0.16", "particles.dx=" + std::to_string(dx), GetParam()};
+  // The staggered lattice's cells, dx sqrt(2) wide, fit the column in no whole number.
+  if (GetParam() == "particles.lattice=staggered") sets.emplace_back("particles.fill=nearest");
+  const auto r = front_errors(sets, false);
   std::printf("%-45s worst front error %.2f %% (unshifted %.2f %%)\n", GetParam().c_str(), 100 * r.worst,
               100 * r.worst_unshifted);
   EXPECT_LT(r.worst, GetParam() == "boundary.model=repulsive" ? 0.125 : 0.075);

@@ -559,12 +559,14 @@ std::vector<FillMismatch> fill_mismatches(const CaseConfig& c) {
       const long n = count_nodes(0, t, a);
       given *= t;
       filled *= static_cast<Real>(n) * a;
-      if (std::abs(static_cast<Real>(n) * a - t) <= 1e-6 * a) continue;
+      // Exact to a part in 1e6 of the side: a spacing typed with 7 or more digits
+      // (as the suggestions below are printed) is accepted.
+      if (n > 0 && std::abs(static_cast<Real>(n) * a - t) <= 1e-6 * t) continue;
       const long lo = static_cast<long>(std::floor(t / a)), hi = lo + 1;
-      const std::string dx_lo = lo > 0 ? fmt::format("{:.4g} or ", dx * t / (static_cast<Real>(lo) * a)) : "";
+      const std::string dx_lo = lo > 0 ? fmt::format("{:.9g} or ", dx * t / (static_cast<Real>(lo) * a)) : "";
       sides += fmt::format(
-          "{}{} {:.4g} m = {:.4g} spacings (nearest fill: {} layer{} = {:.4g} m; exact: {:.4g} or "
-          "{:.4g} m, or dx = {}{:.4g} m)",
+          "{}{} {:.6g} m = {:.4g} spacings (nearest fill: {} layer{} = {:.6g} m; exact: {:.6g} or "
+          "{:.6g} m, or for this side dx = {}{:.9g} m)",
           sides.empty() ? "" : "; ", axes[d], t, t / a, n, n == 1 ? "" : "s", static_cast<Real>(n) * a,
           static_cast<Real>(lo) * a, static_cast<Real>(hi) * a, dx_lo, dx * t / (static_cast<Real>(hi) * a));
     }
