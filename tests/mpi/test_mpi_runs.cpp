@@ -122,6 +122,13 @@ TEST(MpiRanks, GateCase2dSameBitsOn1To4Ranks) {
   expect_rank_counts_agree("mpi_gate", gate_case(false, "mdbc"), {1, 2, 3, 4}, 14, " --set particles.dx=0.005");
 }
 
+// Without XSPH the ranks send no xsph rows (the pass writes +0 everywhere).
+TEST(MpiRanks, GateCase2dWithoutXsphSameBitsOn2And3Ranks) {
+  SKIP_WITHOUT_MPI();
+  expect_rank_counts_agree("mpi_gate_noxsph", gate_case(false, "mdbc"), {2, 3}, 14,
+                           " --set particles.dx=0.005 --set physics.xsph=0");
+}
+
 TEST(MpiRanks, FloatingBody2dSameBitsOn2And3Ranks) {
   SKIP_WITHOUT_MPI();
   expect_rank_counts_agree("mpi_float", gate_case(true, "dynamic"), {2, 3}, 15, " --set particles.dx=0.005");

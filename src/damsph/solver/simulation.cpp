@@ -197,7 +197,12 @@ void Simulation<Dim>::share_rates(RateLimits& l) {
   const std::size_t n = P.size();
   std::vector<std::span<Real>> fields{P.drho};
   for (int d = 0; d < Dim; ++d) fields.emplace_back(P.acc[d]);
-  for (int d = 0; d < Dim; ++d) fields.emplace_back(P.xsph[d]);
+  // Without XSPH the pass writes +0 to every particle's xsph: nothing to
+  // send (2 of 5 values per particle in 2D); the other ranks' rows are set
+  // to the same +0 below.
+  const bool xsph = rate_params_.xsph_eps > 0;
+  if (xsph)
+    for (int d = 0; d < Dim; ++d) fields.emplace_back(P.xsph[d]);
   const std::size_t ranks = rank_blocks_.size();
   std::vector<IndexRange> items(ranks), parts(ranks);
   std::size_t size = 0;
@@ -222,6 +227,8 @@ void Simulation<Dim>::share_rates(RateLimits& l) {
   ranks_.allgather(exchange_, parts);
   for (std::size_t r = 0; r < ranks; ++r) {
     if (r != me) each_value(r, [](Real packed, Real& value) { value = packed; });
+    if (r != me && !xsph)
+      for (int d = 0; d < Dim; ++d) std::fill(P.xsph[d].begin() + items[r].lo, P.xsph[d].begin() + items[r].hi, 0);
     l.dt_force = std::min(l.dt_force, exchange_[parts[r].hi - 2]);
     l.dt_cv = std::min(l.dt_cv, exchange_[parts[r].hi - 1]);
   }
