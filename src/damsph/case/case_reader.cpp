@@ -17,7 +17,7 @@
 
 #include "damsph/case/case_config.hpp"
 #include "damsph/case/case_schema.hpp"
-#include "damsph/geometry/setup.hpp"
+#include "damsph/geometry/lattice.hpp"
 #include "damsph/geometry/stl.hpp"
 
 namespace damsph {

@@ -34,11 +34,6 @@ bool inside(const Box& b, const Vec<Dim>& x) {
   return true;
 }
 
-// Number of nodes of spacing `a` for [lo, hi]: the nearest whole number, so
-// the lattice's volume is within half a cell of the box's on each axis (the
-// nodes, centred, still lie inside the box).
-long count_nodes(Real lo, Real hi, Real a) { return std::max(0L, std::lround((hi - lo) / a)); }
-
 // Points binned in cubes of side `cell`, for the near-point queries of the
 // surface sampling (deterministic: insertion order within a cell).
 template <int Dim>
@@ -194,7 +189,7 @@ std::vector<SurfacePoint<Dim>> obstacle_surface(const ObstacleConfig& o, Real sp
 
 template <int Dim>
 void fill_lattice(const Box& box, Real dx, Lattice lattice, const std::function<void(const Vec<Dim>&)>& emit) {
-  const Real a = lattice == Lattice::Cartesian ? dx : dx * std::pow(2.0, 1.0 / Dim);
+  const Real a = lattice_cell(dx, lattice, Dim);
   std::array<long, 3> n{1, 1, 1};
   for (int d = 0; d < Dim; ++d) component(n, d) = count_nodes(box.lo[d], box.hi[d], a);
   // Centre the nodes in the box when it is not a multiple of the spacing.
@@ -543,52 +538,6 @@ bool SolidInterior<Dim>::contains(const Vec<Dim>& x, const std::vector<BodyPose<
     if (near && obstacle_distance<Dim>(c_.obstacles[b], xr) < -depth_) return true;
   }
   return false;
-}
-
-std::vector<FillMismatch> fill_mismatches(const CaseConfig& c) {
-  const int dim = c.dimension;
-  const Real dx = c.particles.dx;
-  const Real a = c.particles.lattice == Lattice::Cartesian ? dx : dx * std::pow(2.0, 1.0 / dim);
-  const char* axes = dim == 2 ? "xz" : "xyz";
-  std::vector<FillMismatch> out;
-  auto check = [&](std::string what, std::string key, int line, const std::array<Real, 3>& extent) {
-    Real given = 1, filled = 1;
-    std::string sides;
-    for (int d = 0; d < dim; ++d) {
-      const Real t = component(extent, d);
-      const long n = count_nodes(0, t, a);
-      given *= t;
-      filled *= static_cast<Real>(n) * a;
-      // Exact to a part in 1e6 of the side: a spacing typed with 7 or more digits
-      // (as the suggestions below are printed) is accepted.
-      if (n > 0 && std::abs(static_cast<Real>(n) * a - t) <= 1e-6 * t) continue;
-      const long lo = static_cast<long>(std::floor(t / a)), hi = lo + 1;
-      const std::string dx_lo = lo > 0 ? fmt::format("{:.9g} or ", dx * t / (static_cast<Real>(lo) * a)) : "";
-      sides += fmt::format(
-          "{}{} {:.6g} m = {:.4g} spacings (nearest fill: {} layer{} = {:.6g} m; exact: {:.6g} or "
-          "{:.6g} m, or for this side dx = {}{:.9g} m)",
-          sides.empty() ? "" : "; ", axes[d], t, t / a, n, n == 1 ? "" : "s", static_cast<Real>(n) * a,
-          static_cast<Real>(lo) * a, static_cast<Real>(hi) * a, dx_lo, dx * t / (static_cast<Real>(hi) * a));
-    }
-    if (sides.empty()) return;
-    out.push_back({std::move(what), std::move(key), line,
-                   fmt::format("is not a whole number of particle spacings (dx = {} m): {}; the nearest fill's water "
-                               "volume is {:+.1f} % of the case's",
-                               dx, sides, given > 0 ? 100 * (filled / given - 1) : 0.0)});
-  };
-  for (std::size_t i = 0; i < c.fluid.size(); ++i) {
-    const auto& b = c.fluid[i].box;
-    std::array<Real, 3> extent{};
-    for (int d = 0; d < dim; ++d) component(extent, d) = b.hi[d] - b.lo[d];
-    check(fmt::format("fluid[{}]", i), fmt::format("fluid[{}]", i), c.fluid[i].line, extent);
-  }
-  if (c.wet_bed_depth > 0) {
-    std::array<Real, 3> extent{};
-    for (int d = 0; d < dim; ++d) component(extent, d) = c.tank.interior.hi[d] - c.tank.interior.lo[d];
-    component(extent, dim - 1) = c.wet_bed_depth;
-    check("the wet bed", "wet_bed.depth", c.wet_bed_line, extent);
-  }
-  return out;
 }
 
 namespace {

@@ -11,6 +11,7 @@
 
 #include "damsph/case/case_config.hpp"
 #include "damsph/core/particles.hpp"
+#include "damsph/geometry/lattice.hpp"
 
 namespace damsph {
 
@@ -92,18 +93,6 @@ class SolidInterior {
   Real depth_;
   std::vector<Vec<Dim>> lo_, hi_;  // obstacles' bounding boxes in their own frame
 };
-
-// The water blocks (fluid blocks, the wet bed) whose sides are not whole
-// numbers of lattice spacings, each with a sentence giving the nearest fill
-// and the sizes and spacings that fill exactly. The case reader refuses them
-// unless particles.fill = "nearest"; then they are warnings.
-struct FillMismatch {
-  std::string what;  // "fluid[0]", "the wet bed"
-  std::string key;   // the case key, for the error
-  int line = 0;
-  std::string detail;
-};
-std::vector<FillMismatch> fill_mismatches(const CaseConfig& c);
 
 // Things that are allowed but probably not meant (logged by check and run):
 // a probe inside an obstacle, water not a whole number of spacings deep
