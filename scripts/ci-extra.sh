@@ -8,7 +8,7 @@
 #     FUZZ_SECONDS (default 40; longer on demand, e.g. FUZZ_SECONDS=600) from the seed corpus in fuzz/corpus/, in build-fuzz/.
 # Each step prints its wall time. A finding stops the script with its input
 # saved under build-fuzz/findings/. Measured on a slow 2-core host: the
-# sanitizer build of damsph and the unit tests about 10 min, the unit tests
+# sanitizer build of the unit tests about 10 min, the unit tests
 # 34 s under the sanitizers; each fuzz target 40 s (+ a few s to load the corpus).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,7 +21,7 @@ fuzz_seconds=${FUZZ_SECONDS:-40}
 #   ASAN_REGRESSION_FILTER='Cli.*:Version.*:Forces.*:Floating.*:MovingObstacle.*:Restart.*:EveryIntegrator/SamplingReadsOnly.*' bash scripts/ci-extra.sh
 # or the whole regression tier: ASAN_REGRESSION_FILTER='*'. CI runs none.
 asan_regression_filter=${ASAN_REGRESSION_FILTER:-}
-asan_targets=(damsph unit_tests)
+asan_targets=(unit_tests)  # regression_tests brings damsph (the command line it runs)
 if [ -n "$asan_regression_filter" ]; then
   asan_targets+=(regression_tests)
 fi

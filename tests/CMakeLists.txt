@@ -72,7 +72,8 @@ if(DAMSPH_PYTHON)
            COMMAND_EXPAND_LISTS)
   set_tests_properties(doc_examples PROPERTIES LABELS unit)
 endif()
-# Each script gets the damsph executable and the source folder.
+# Each script gets the damsph executable and the source folder. COST (about
+# the seconds on one thread) makes `ctest -j` start the longest tests first.
 function(damsph_python_test name script)
   add_test(NAME ${name} COMMAND ${DAMSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/${script}
                                 $<TARGET_FILE:damsph> ${PROJECT_SOURCE_DIR})
@@ -86,7 +87,7 @@ if(DAMSPH_PYTHON)
   damsph_python_test(profile_errors test_profile_errors.py)
   damsph_python_test(validate_3d_report test_validate_3d_report.py)
   damsph_python_test(validate_3d_quick test_validate_3d.py)
-  set_tests_properties(validate_3d_quick PROPERTIES LABELS validation_quick)
+  set_tests_properties(validate_3d_quick PROPERTIES LABELS validation_quick COST 250)
   damsph_python_test(sweep_stats test_sweep_stats.py)
   damsph_python_test(sweep_report test_sweep_report.py)
   damsph_python_test(sweep_compare test_sweep_compare.py)
@@ -94,7 +95,7 @@ if(DAMSPH_PYTHON)
   # (so about 5 minutes on two free cores; longer on a loaded machine, hence the timeout).
   add_test(NAME sweep_quick COMMAND ${DAMSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_sweep_quick.py
                                     $<TARGET_FILE:damsph> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(sweep_quick PROPERTIES LABELS validation_quick TIMEOUT 1500)
+  set_tests_properties(sweep_quick PROPERTIES LABELS validation_quick TIMEOUT 1500 COST 600)
 endif()
 
 # Validation suites: the manifest reader's errors (regression), the 2D
@@ -107,5 +108,5 @@ if(DAMSPH_PYTHON)
   damsph_python_test(lobovsky_report test_lobovsky_report.py)
   add_test(NAME validate_2d_quick COMMAND ${DAMSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_validate_2d_quick.py
                                           $<TARGET_FILE:damsph> ${PROJECT_SOURCE_DIR})
-  set_tests_properties(validate_2d_quick PROPERTIES LABELS validation_quick TIMEOUT 1200)
+  set_tests_properties(validate_2d_quick PROPERTIES LABELS validation_quick TIMEOUT 1200 COST 450)
 endif()

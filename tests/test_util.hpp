@@ -28,6 +28,12 @@ inline std::filesystem::path temp_dir(const std::string& name) {
   return p;
 }
 
+// A fresh file name in the temporary folder (not created). Random per call and
+// per process: ctest runs test processes side by side (scripts/test.sh).
+inline std::filesystem::path temp_file(const std::string& prefix) {
+  return std::filesystem::temp_directory_path() / (prefix + std::to_string(std::random_device{}()) + ".txt");
+}
+
 inline std::filesystem::path write_text(const std::filesystem::path& p, const std::string& text) {
   std::ofstream(p) << text;
   return p;
@@ -50,8 +56,7 @@ struct ShellResult {
 // with the whole script's stdout and stderr captured, background jobs
 // included.
 inline ShellResult shell(const std::string& env, const std::string& script) {
-  const auto log =
-      std::filesystem::temp_directory_path() / ("damsph_sh_" + std::to_string(std::random_device{}()) + ".txt");
+  const auto log = temp_file("damsph_sh_");
   const std::string cmd = env + "; { " + script + "; } > " + log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
   auto out = read_text(log);

@@ -26,7 +26,7 @@ struct Result {
 
 // env: "NAME=value" for this command only, or empty.
 Result run(const std::string& args, const std::string& env = "") {
-  const auto log = fs::temp_directory_path() / ("damsph_cli_" + std::to_string(std::rand()) + ".txt");
+  const auto log = damsph::test::temp_file("damsph_cli_");
   const std::string cmd =
       (env.empty() ? "" : "env " + env + " ") + std::string(DAMSPH_EXE) + " " + args + " > " + log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());

@@ -183,7 +183,7 @@ struct Result {
   std::string output;
 };
 Result run_cli(const std::string& args) {
-  const auto log = fs::temp_directory_path() / ("damsph_sensor_" + std::to_string(std::rand()) + ".txt");
+  const auto log = damsph::test::temp_file("damsph_sensor_");
   const int status = std::system((std::string(DAMSPH_EXE) + " " + args + " > " + log.string() + " 2>&1").c_str());
   std::ifstream f(log);
   std::stringstream s;
