@@ -52,12 +52,12 @@ struct ShellResult {
   std::string output;
 };
 
-// Runs `script` in sh after the variable assignments `env` (e.g. "D='...'"),
-// with the whole script's stdout and stderr captured, background jobs
-// included.
+// Runs `script` in sh after the variable assignments `env` (e.g. "D='...'",
+// or none), with the whole script's stdout and stderr captured, background
+// jobs included.
 inline ShellResult shell(const std::string& env, const std::string& script) {
   const auto log = temp_file("damsph_sh_");
-  const std::string cmd = env + "; { " + script + "; } > " + log.string() + " 2>&1";
+  const std::string cmd = (env.empty() ? "" : env + "; ") + "{ " + script + "; } > " + log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
   auto out = read_text(log);
   std::filesystem::remove(log);

@@ -19,22 +19,11 @@
 namespace fs = std::filesystem;
 
 namespace {
-struct Result {
-  int code;
-  std::string output;
-};
+using Result = damsph::test::ShellResult;
 
 // env: "NAME=value" for this command only, or empty.
 Result run(const std::string& args, const std::string& env = "") {
-  const auto log = damsph::test::temp_file("damsph_cli_");
-  const std::string cmd =
-      (env.empty() ? "" : "env " + env + " ") + std::string(DAMSPH_EXE) + " " + args + " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  std::ifstream f(log);
-  std::stringstream s;
-  s << f.rdbuf();
-  fs::remove(log);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, s.str()};
+  return damsph::test::shell("", (env.empty() ? "" : "env " + env + " ") + std::string(DAMSPH_EXE) + " " + args);
 }
 
 std::string read(const fs::path& p) {

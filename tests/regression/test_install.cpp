@@ -16,19 +16,7 @@
 namespace fs = std::filesystem;
 
 namespace {
-struct Result {
-  int code;
-  std::string output;
-};
-
-Result shell(const std::string& cmd) {
-  const auto log = damsph::test::temp_dir("install_log") / "out.txt";
-  const int status = std::system((cmd + " > '" + log.string() + "' 2>&1").c_str());
-  std::ifstream f(log);
-  std::stringstream s;
-  s << f.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, s.str()};
-}
+damsph::test::ShellResult shell(const std::string& cmd) { return damsph::test::shell("", cmd); }
 
 // The line of `damsph --version` that starts with KEY ("tools: ...").
 std::string version_line(const std::string& out, const std::string& key) {

@@ -90,7 +90,9 @@ void expect_hydrostatic(const CaseConfig& c, double depth, double rel) {
         "tolerance %.1f Pa)\n",
         name_of(c.boundary.model), Dim, c.sensors[q].name.c_str(), z, r.initial[q], r.settled[q],
         r.settled[q] / expected, expected, tol);
-    if (mdbc) EXPECT_NEAR(r.initial[q], expected, tol) << c.sensors[q].name << " at t = 0";
+    if (mdbc) {
+      EXPECT_NEAR(r.initial[q], expected, tol) << c.sensors[q].name << " at t = 0";
+    }
     EXPECT_NEAR(r.settled[q], expected, tol) << c.sensors[q].name;
     // Deeper sensors of the same wall and kind read more.
     for (std::size_t o = 0; o < c.sensors.size(); ++o) {
@@ -178,18 +180,8 @@ TEST(Sensor, AreaAverageEqualsPointValueOnUniformField) {
 }
 
 namespace {
-struct Result {
-  int code;
-  std::string output;
-};
-Result run_cli(const std::string& args) {
-  const auto log = damsph::test::temp_file("damsph_sensor_");
-  const int status = std::system((std::string(DAMSPH_EXE) + " " + args + " > " + log.string() + " 2>&1").c_str());
-  std::ifstream f(log);
-  std::stringstream s;
-  s << f.rdbuf();
-  fs::remove(log);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, s.str()};
+damsph::test::ShellResult run_cli(const std::string& args) {
+  return damsph::test::shell("", std::string(DAMSPH_EXE) + " " + args);
 }
 }  // namespace
 
