@@ -163,6 +163,18 @@ TEST(CaseFile, BoundaryModelChoicesAndRepulsiveKeys) {
   EXPECT_EQ(resolved_case_toml(again), resolved_case_toml(c));
 }
 
+TEST(CaseFile, FreeSlipNeedsMdbcAndAMirroredViscosity) {
+  const std::string k = std::string(kGood) + "\n[boundary]\n";
+  expect_error(k + "slip = \"free_slip\"\n", {18, "boundary.slip", "model = \"mdbc\""});
+  expect_error(k + "model = \"mdbc\"\nslip = \"free\"\n", {19, "boundary.slip", "free_slip"});
+  expect_error(k + "model = \"mdbc\"\nslip = \"free_slip\"\n[physics]\nviscosity = { model = \"riemann\" }\n",
+               {21, "physics.viscosity.model", "artificial or laminar"});
+  const auto c = test::case_from_text(k + "model = \"mdbc\"\nslip = \"free_slip\"\n");
+  EXPECT_EQ(c.boundary.slip, WallSlip::FreeSlip);
+  EXPECT_EQ(test::case_from_text(kGood).boundary.slip, WallSlip::NoSlip);
+  EXPECT_EQ(test::case_from_text(resolved_case_toml(c)).boundary.slip, WallSlip::FreeSlip);
+}
+
 // TOML allows nan and inf; no number of a case may be either (one check over
 // the whole file, wherever the number sits).
 TEST(CaseFile, EveryNumberMustBeFinite) {

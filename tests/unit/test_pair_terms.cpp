@@ -12,6 +12,10 @@
 //    opposite on the two particles of a pair, dissipates (dv_a . v_ab < 0),
 //    grows as eta dU^2 for slow approach and as cbar dU (an acoustic
 //    impedance) once eta dU exceeds cbar.
+//  - A free-slip mDBC wall: flow along the wall feels no viscous term, an
+//    approach along the normal feels the mirrored one (twice the no-slip
+//    term of a head-on pair), and the pressure part is the no-slip one; the
+//    third law holds with free slip as well.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -112,6 +116,11 @@ end = 1.0
 
 INSTANTIATE_TEST_SUITE_P(WallModels, ThirdLaw, ::testing::Values("dynamic", "mdbc", "repulsive"));
 
+TEST(ThirdLawFreeSlip, WallReactionsBalanceTheFluidRates2D) {
+  expect_third_law<2>(test::case_from_text(test::still_water_2d_case(),
+                                           {"boundary.model=mdbc", "boundary.slip=free_slip", "physics.xsph=0.5"}));
+}
+
 TEST(ThirdLawRiemann, WallReactionsBalanceTheFluidRates2D) {
   expect_third_law<2>(
       test::case_from_text(test::still_water_2d_case(), {"boundary.model=mdbc", "physics.viscosity.model=riemann"}));
@@ -191,6 +200,74 @@ TEST(RiemannDissipation, QuadraticWhenSlowThenAcousticImpedance) {
   // Past eta dU = c the limiter holds beta at c: linear in dU.
   for (const Real u : {10.0, 40.0}) EXPECT_NEAR(magnitude(u), scale * c * u, 1e-12 * scale * c * u);
   EXPECT_NEAR(magnitude(40.0) / magnitude(10.0), 4, 1e-12);
+}
+
+// A fluid particle 0 at height r above wall particle 1 of a floor (ghost
+// offset +z: the normal into the fluid), moving with velocity v.
+PairContext<2> floor_pair(const Particles<2>& P, const Vec<2>& v, Real h) {
+  PairContext<2> p{};
+  const Real r = P.x[1][0] - P.x[1][1];
+  p.a = 0;
+  p.b = 1;
+  p.dx = {0, r};
+  p.r2 = r * r;
+  p.vab = v;
+  p.vdotr = dot(v, p.dx);
+  p.grad = {0, -0.7 * r};
+  p.rho_a = 1010;
+  p.rho_b = 1000;
+  p.inv_rho_b = 1 / p.rho_b;
+  p.inv_rho_sum = 1 / (p.rho_a + p.rho_b);
+  p.inv_r2_eta2 = 1 / (p.r2 + 0.01 * h * h);
+  p.mu = h * p.vdotr * p.inv_r2_eta2;
+  p.c_a = p.c_b = 20;
+  p.mass_b = 0.1;
+  return p;
+}
+
+TEST(FreeSlipWall, ViscosityActsOnTheApproachAlongTheNormalOnly) {
+  const Real h = 0.013, r = 0.008;
+  Particles<2> P;
+  P.enable_ghosts();
+  P.resize(2);
+  P.x[1][0] = r;
+  P.ghost[1][1] = 0.004;  // wall particle 1's ghost lies above it
+  const ArtificialViscosity artificial(0.1, h);
+  const LaminarViscosity laminar(1e-3, h);
+  const Real pa = 2e-3, pb = 1e-3;
+  auto wall = [&](const auto& visc, const Vec<2>& v, bool free_slip) {
+    return momentum_wall_pair(floor_pair(P, v, h), pa, pb, visc, P, free_slip, h);
+  };
+  const Vec<2> still = wall(artificial, Vec<2>{0, 0}, false);
+  // Gliding along the floor and drifting down onto it: the no-slip wall
+  // drags both components (the artificial viscosity, along the pair line,
+  // pushes back on the approach; the laminar one on all of v), the
+  // free-slip wall only the approach. Gliding alone: nothing beyond the
+  // pressure part.
+  const Vec<2> glide{1.5, 0}, glide_down{1.5, -0.2}, down{0, -0.2};
+  for (int d = 0; d < 2; ++d) {
+    EXPECT_EQ(wall(artificial, glide, true)[d], still[d]);
+    EXPECT_EQ(wall(laminar, glide, true)[d], still[d]);
+  }
+  EXPECT_LT(wall(laminar, glide, false)[0], 0);  // no-slip: dragged back
+  EXPECT_EQ(wall(laminar, glide_down, true)[0], 0);
+  EXPECT_LT(wall(laminar, glide_down, false)[0], 0);
+  // Head on, the mirrored wall approaches at twice the fluid's speed: the
+  // free-slip viscous term is the no-slip one for twice the speed.
+  for (int d = 0; d < 2; ++d) {
+    const Real no_slip_twice = wall(artificial, down * Real(2), false)[d] - still[d];
+    EXPECT_NEAR(wall(artificial, down, true)[d] - still[d], no_slip_twice, 1e-12 * std::abs(no_slip_twice) + 1e-300);
+    const Real lam_twice = wall(laminar, down * Real(2), false)[d] - still[d];
+    EXPECT_NEAR(wall(laminar, down, true)[d] - still[d], lam_twice, 1e-12 * std::abs(lam_twice) + 1e-300);
+  }
+  EXPECT_GT(wall(artificial, down, true)[1], still[1]);  // pushes the approaching particle back up
+  // The slip treatment needs the wall's normal: without ghosts (dynamic
+  // walls) the pair keeps the no-slip form.
+  Particles<2> Q;
+  Q.resize(2);
+  Q.x[1][0] = r;
+  const Vec<2> q = momentum_wall_pair(floor_pair(Q, glide, h), pa, pb, laminar, Q, true, h);
+  EXPECT_EQ(q[0], wall(laminar, glide, false)[0]);
 }
 
 }  // namespace

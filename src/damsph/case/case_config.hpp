@@ -56,6 +56,10 @@ enum class Lattice { Cartesian, Staggered };
 // A water block whose sides are not whole numbers of spacings: refused with
 // the sizes that fit (exact), or filled with the nearest whole number and warned.
 enum class FillRule { Exact, Nearest };
+// mDBC walls: no-slip (the wall particles' velocity, zero on a fixed wall) or
+// free slip (the wall mirrors the fluid's tangential velocity, so viscosity
+// acts on the approach along the wall's normal only).
+enum class WallSlip { NoSlip, FreeSlip };
 enum class IntegratorKind { PredictorCorrector, Symplectic, Verlet, Beeman };
 enum class KernelKind { Wendland, CubicSpline, Quadratic, Gaussian };
 enum class ViscosityKind { Artificial, Laminar, LaminarSps, Riemann };
@@ -71,6 +75,7 @@ const char* name_of(ViscosityKind);
 const char* name_of(DiffusionKind);
 const char* name_of(BoundaryKind);
 const char* name_of(WallLayout);
+const char* name_of(WallSlip);
 
 struct ViscosityConfig {
   ViscosityKind model = ViscosityKind::Artificial;
@@ -138,6 +143,7 @@ struct BoundaryConfig {
   BoundaryKind model = BoundaryKind::Dynamic;
   int layers = 2;                             // dynamic, mdbc: wall layers (default 2 dynamic, 3 mdbc)
   WallLayout layout = WallLayout::Staggered;  // default staggered (dynamic), cartesian (mdbc)
+  WallSlip slip = WallSlip::NoSlip;           // mdbc: the viscous terms' wall velocity
   // repulsive: surface particles and the force law (physics/boundary/repulsive.hpp).
   Real spacing_ratio = 0.5;       // surface particle spacing / dx
   Real cutoff_ratio = 1.5;        // y_c / dx

@@ -69,6 +69,7 @@ const char* name_of(BoundaryKind v) {
   return "?";
 }
 const char* name_of(WallLayout v) { return v == WallLayout::Staggered ? "staggered" : "cartesian"; }
+const char* name_of(WallSlip v) { return v == WallSlip::NoSlip ? "no_slip" : "free_slip"; }
 const char* name_of(ShiftingKind v) {
   switch (v) {
     case ShiftingKind::None: return "none";
@@ -899,6 +900,8 @@ void read_boundary(Section& top, CaseConfig& c) {
   b.layers = static_cast<int>(bs->integer("layers", mdbc ? 3 : 2, 1, 8));
   b.layout = bs->choice<WallLayout>("layout", mdbc ? WallLayout::Cartesian : WallLayout::Staggered,
                                     choices({WallLayout::Staggered, WallLayout::Cartesian}));
+  b.slip = bs->choice<WallSlip>("slip", WallSlip::NoSlip, choices({WallSlip::NoSlip, WallSlip::FreeSlip}));
+  if (b.slip == WallSlip::FreeSlip && !mdbc) bs->fail("slip", "free_slip needs the wall normals of model = \"mdbc\"");
   // Repulsive walls (read whatever the model, like every other key).
   b.spacing_ratio = bs->real("spacing_ratio", 0.5, 0.05, 1.0, true);
   b.cutoff_ratio = bs->real("cutoff_ratio", 1.5, 0.25, 2.5, true);
@@ -969,7 +972,16 @@ void read_physics(Section& top, CaseConfig& c) {
         choices({KernelKind::Wendland, KernelKind::CubicSpline, KernelKind::Quadratic, KernelKind::Gaussian}));
     // has() first: an absent table is no candidate for "did you mean".
     auto table = [&](const char* k) { return phs->has(k) ? phs->sub(k) : std::nullopt; };
-    if (auto vs = table("viscosity")) read_viscosity(*vs, ph.viscosity);
+    if (auto vs = table("viscosity")) {
+      read_viscosity(*vs, ph.viscosity);
+      // Free slip mirrors the pair's relative velocity; the SPS stress and
+      // the Riemann term have wall forms of their own.
+      const auto m = ph.viscosity.model;
+      if (c.boundary.slip == WallSlip::FreeSlip && m != ViscosityKind::Artificial && m != ViscosityKind::Laminar)
+        vs->fail("model", fmt::format("boundary.slip = \"free_slip\" works with the artificial or laminar "
+                                      "viscosity, not \"{}\"",
+                                      name_of(m)));
+    }
     if (auto ds = table("density_diffusion")) read_diffusion(*ds, ph.density_diffusion);
     ph.kernel_correction = phs->boolean("kernel_correction", false);
     if (auto fs = table("density_filter")) read_filter(*fs, ph.density_filter);
@@ -1366,8 +1378,8 @@ std::string resolved_case_toml(const CaseConfig& c) {
   s += fmt::format("[wet_bed]\ndepth = {}  # m\n\n", c.wet_bed_depth);
   s += fmt::format("[particles]\ndx = {}  # m\nlattice = \"{}\"\nh_over_dx = {}\nfill = \"{}\"\n\n", c.particles.dx,
                    name_of(c.particles.lattice), c.particles.h_over_dx, name_of(c.particles.fill));
-  s += fmt::format("[boundary]\nmodel = \"{}\"\nlayers = {}\nlayout = \"{}\"\n", name_of(c.boundary.model),
-                   c.boundary.layers, name_of(c.boundary.layout));
+  s += fmt::format("[boundary]\nmodel = \"{}\"\nlayers = {}\nlayout = \"{}\"\nslip = \"{}\"\n",
+                   name_of(c.boundary.model), c.boundary.layers, name_of(c.boundary.layout), name_of(c.boundary.slip));
   s += fmt::format(
       "spacing_ratio = {}\ncutoff_ratio = {}\nstrength = {}\ndepth_coefficient = {}\nimpact_coefficient = {}\n\n",
       c.boundary.spacing_ratio, c.boundary.cutoff_ratio, c.boundary.strength, c.boundary.depth_coefficient,

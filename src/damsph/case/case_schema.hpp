@@ -42,7 +42,7 @@ inline const std::vector<SchemaSection>& case_schema() {
       {"wet_bed", {"depth"}},
       {"particles", {"dx", "lattice", "h_over_dx", "fill"}},
       {"boundary",
-       {"model", "layers", "layout", "spacing_ratio", "cutoff_ratio", "strength", "depth_coefficient",
+       {"model", "layers", "layout", "slip", "spacing_ratio", "cutoff_ratio", "strength", "depth_coefficient",
         "impact_coefficient"}},
       {"physics",
        {"rho0", "gravity", "gamma", "c0", "c0_coefficient", "xsph", "kernel", "viscosity", "density_diffusion",

@@ -127,25 +127,41 @@ DAMSPH_INLINE inline Vec<Dim> momentum_pair(const PairContext<Dim>& c, Real pa, 
   return da;
 }
 
-// The same for a fluid-wall pair: a viscosity that treats walls apart
-// (accumulate_wall, with the wall's unit normal into the fluid where the
-// wall model has one, mDBC's ghost direction) gets the wall particle b's
-// normal; the others take the fluid-fluid form.
+// The pair as a wall with unit normal n (into the fluid) sees it when the
+// wall mirrors a's velocity (free slip): the relative velocity keeps its
+// normal part only, doubled, v_ab' = 2 (v_ab . n) n.
+template <int Dim>
+DAMSPH_INLINE inline PairContext<Dim> mirrored_across(const PairContext<Dim>& c, const Vec<Dim>& n, Real h) {
+  PairContext<Dim> m = c;
+  const Real vn = 2 * dot(c.vab, n);
+  for (int d = 0; d < Dim; ++d) m.vab[d] = vn * n[d];
+  m.vdotr = dot(m.vab, c.dx);
+  m.mu = h * m.vdotr * c.inv_r2_eta2;
+  return m;
+}
+
+// The same for a fluid-wall pair. Where the wall model has a normal
+// (mDBC's ghost direction), a viscosity that treats walls apart
+// (accumulate_wall) gets the wall particle b's normal, and a free-slip wall
+// gives the others the mirrored pair; otherwise the fluid-fluid form.
 template <int Dim, class Viscosity>
 DAMSPH_INLINE inline Vec<Dim> momentum_wall_pair(const PairContext<Dim>& c, Real pa, Real pb, const Viscosity& visc,
-                                                 const Particles<Dim>& P) {
-  if constexpr (requires(Vec<Dim> & a) { visc.accumulate_wall(c, a, a); }) {
-    if (P.has_ghosts()) {
+                                                 const Particles<Dim>& P, bool free_slip, Real h) {
+  constexpr bool own_wall_form = requires(Vec<Dim> & a) { visc.accumulate_wall(c, a, a); };
+  if (P.has_ghosts() && (own_wall_form || free_slip)) {
+    Vec<Dim> n;
+    Real g2 = 0;
+    for (int d = 0; d < Dim; ++d) g2 += P.ghost[d][c.b] * P.ghost[d][c.b];
+    const Real inv = g2 > 0 ? 1 / std::sqrt(g2) : 0;
+    for (int d = 0; d < Dim; ++d) n[d] = P.ghost[d][c.b] * inv;
+    if constexpr (own_wall_form) {
       Vec<Dim> da;
       const Real s = -c.mass_b * (pa + pb);
       for (int d = 0; d < Dim; ++d) da[d] = s * c.grad[d];
-      Vec<Dim> n;
-      Real g2 = 0;
-      for (int d = 0; d < Dim; ++d) g2 += P.ghost[d][c.b] * P.ghost[d][c.b];
-      const Real inv = g2 > 0 ? 1 / std::sqrt(g2) : 0;
-      for (int d = 0; d < Dim; ++d) n[d] = P.ghost[d][c.b] * inv;
       visc.accumulate_wall(c, n, da);
       return da;
+    } else {
+      return momentum_pair(mirrored_across(c, n, h), pa, pb, visc);
     }
   }
   return momentum_pair(c, pa, pb, visc);

@@ -9,7 +9,8 @@
 // fluid covers less than half of the kernel at the ghost (sum V W < 0.5:
 // thin films, the wave front) it falls back to Shepard, rho_g = sum m W /
 // sum V W, and below 0.1 (a dry wall) to rho0. Wall particles then
-// do not integrate continuity; velocity is no-slip (v_b = 0).
+// do not integrate continuity. Their velocity is the wall's (no-slip), or for
+// the viscous terms the fluid's mirrored across the wall (free slip).
 #pragma once
 
 #include <array>
@@ -85,7 +86,8 @@ void mdbc_update(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel, R
 // evaluation, and the dynamic boundary's fluid-wall pair and reaction.
 struct MdbcWall {
   static constexpr bool wall_continuity = false;
-  Real rho0 = 1000;  // the density floor, kg/m^3
+  Real rho0 = 1000;        // the density floor, kg/m^3
+  bool free_slip = false;  // viscosity sees the mirrored velocity (physics/pair.hpp)
 
   template <int Dim>
   static void enable_fields(Particles<Dim>& P) {

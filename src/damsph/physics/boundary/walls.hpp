@@ -40,6 +40,7 @@ struct WallModel {
       case BoundaryKind::Dynamic: w.kind = WallTreatment::Dynamic; break;
     }
     w.mdbc.rho0 = c.physics.rho0;
+    w.mdbc.free_slip = c.boundary.slip == WallSlip::FreeSlip;
     const auto& b = c.boundary;
     auto& rep = w.repulsive;
     rep.h = c.h;
@@ -83,6 +84,8 @@ struct WallModel {
     if (kind == WallTreatment::Mdbc) mdbc.prepare<Dim>(P, nb, kernel);
   }
 
+  bool free_slip() const { return kind == WallTreatment::Mdbc && mdbc.free_slip; }
+
   bool wall_continuity() const {
     return visit([](const auto& m) { return std::decay_t<decltype(m)>::wall_continuity; });
   }
@@ -94,7 +97,7 @@ struct WallModel {
     if (kind == WallTreatment::Repulsive)
       repulsive.fluid_pair<Dim>(P, a, j, dx, s);
     else
-      DynamicWall::fluid_pair<UseKgc>(P, a, j, dx, r2, t, s);
+      DynamicWall::fluid_pair<UseKgc>(P, a, j, dx, r2, t, s, free_slip());
   }
 
   // Its exact opposite on wall particle b from fluid particle a (dx = x_a -
@@ -103,7 +106,7 @@ struct WallModel {
   DAMSPH_INLINE Vec<Dim> reaction(const Particles<Dim>& P, std::size_t a, std::size_t b, const Vec<Dim>& dx, Real r2,
                                   Real pb, const PairTools<Dim, Kernel, Viscosity>& t) const {
     if (kind == WallTreatment::Repulsive) return repulsive.reaction<Dim>(P, a, b, dx);
-    return DynamicWall::reaction<UseKgc>(P, a, b, dx, r2, pb, t);
+    return DynamicWall::reaction<UseKgc>(P, a, b, dx, r2, pb, t, free_slip());
   }
 };
 
