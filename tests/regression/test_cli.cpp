@@ -135,6 +135,7 @@ TEST(Cli, SummaryHoldsEveryFigureAsJson) {
                                       "outflow_particles",
                                       "leaked_particles",
                                       "density_removed_particles",
+                                      "close_particle_fraction",
                                       "checkpoint",
                                       "heartbeat",
                                       "status",

@@ -1,10 +1,14 @@
 // Leak detection: fluid inside a tank wall or an obstacle is counted as
 // leaked and removed, for every wall model, even where it is still inside
-// the particle domain.
+// the particle domain. Clumping: the share of the fluid closer than dx/2 to
+// another fluid particle.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
+
+#include <omp.h>
 
 #include "damsph/solver/simulation.hpp"
 #include "test_util.hpp"
@@ -159,4 +163,40 @@ TEST(Leaks, EnergyGainAboveTheLimitStopsTheRun) {
     kick(sim, 0.5);
     EXPECT_FALSE(sim.check_health());
   }
+}
+
+// Clumping: the share of the fluid particles with another fluid particle
+// closer than dx/2. The initial lattice has none (its pairs are dx apart);
+// one particle moved onto its neighbour makes two, for any thread count;
+// a wall particle that close is not counted.
+TEST(Clumping, CloseFluidFractionCountsParticlesWithAFluidNeighbourWithinTheDistance) {
+  const auto c = test::case_from_text(test::still_water_2d_case(), {"boundary.model=mdbc"});
+  const Real dx = c.particles.dx;
+  Simulation<2> sim(c);
+  auto& P = sim.particles();
+  const auto n = static_cast<Real>(fluid_of(P));
+  EXPECT_EQ(sim.close_fluid_fraction(dx / 2), 0);
+  EXPECT_EQ(sim.close_fluid_fraction(1.01 * dx), 1);  // every lattice particle has a neighbour dx away
+  // A fluid particle in the middle of the block, moved 0.7 dx towards its
+  // neighbour along x: 0.3 dx apart.
+  std::size_t a = 0;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (P.is_fluid(i) && std::abs(P.x[0][i] - 0.1 - dx / 2) < 0.1 * dx &&
+        std::abs(P.x[1][i] - 0.05 - dx / 2) < 0.1 * dx)
+      a = i;
+  ASSERT_TRUE(P.is_fluid(a));
+  P.x[0][a] += 0.7 * dx;
+  const int saved = omp_get_max_threads();
+  for (const int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    EXPECT_DOUBLE_EQ(sim.close_fluid_fraction(dx / 2), 2 / n) << threads << " threads";
+  }
+  omp_set_num_threads(saved);
+  // The same particle next to a wall particle instead: not clumping.
+  P.x[0][a] -= 0.7 * dx;
+  std::size_t w = 0;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (!P.is_fluid(i)) w = i;
+  for (int d = 0; d < 2; ++d) P.x[d][w] = P.x[d][a] + (d == 0 ? 0.3 * dx : 0);
+  EXPECT_EQ(sim.close_fluid_fraction(dx / 2), 0);
 }

@@ -79,6 +79,7 @@ std::string summary_json(const CaseConfig& c, const RunSummary& s) {
   j["outflow_particles"] = s.outflow;
   j["leaked_particles"] = s.leaked;
   j["density_removed_particles"] = s.density_removed;
+  j["close_particle_fraction"] = json_number(s.close_fraction);
   j["checkpoint"] = s.checkpoint;
   j["heartbeat"] = utc_now();
   j["status"] = s.status;
@@ -458,6 +459,8 @@ void finish_run(Session<Dim>& r, const std::optional<Instability>& bad, spdlog::
   s.outflow = sim.outflow_count();
   s.leaked = sim.leaked_count();
   s.density_removed = sim.density_removed_count();
+  // An unstable state may not be finite: no neighbour search over it.
+  s.close_fraction = bad ? 0 : sim.close_fluid_fraction(c.particles.dx / 2);
   // A finished, stopped or interrupted run ends with a checkpoint: it can be
   // resumed, or extended with `damsph resume DIR --set time.end=T`.
   if (!bad) r.checkpoint();
@@ -476,11 +479,11 @@ void finish_run(Session<Dim>& r, const std::optional<Instability>& bad, spdlog::
     s.status = "completed";
     log.info(
         "completed {} steps to t = {:.6g} s in {:.2f} s wall ({:.3g} particle-steps/s); outflow {}, leaked {}, "
-        "removed for density {}",
+        "removed for density {}; {:.2f} % of the water closer than dx/2 to a neighbour",
         s.steps, s.simulated_time, s.wall_seconds,
         s.wall_seconds > 0 ? static_cast<double>(s.steps) * static_cast<double>(e0.fluid + e0.boundary) / s.wall_seconds
                            : 0.0,
-        sim.outflow_count(), sim.leaked_count(), sim.density_removed_count());
+        sim.outflow_count(), sim.leaked_count(), sim.density_removed_count(), 100 * s.close_fraction);
   } else if (sig != 0) {
     s.status = "interrupted";
     s.signal = sig;

@@ -53,6 +53,7 @@ struct RunSummary {
   std::size_t outflow = 0;          // fluid particles removed through open sides
   std::size_t leaked = 0;           // fluid particles removed through closed walls
   std::size_t density_removed = 0;  // fluid particles removed for their density (health.density_out)
+  double close_fraction = 0;        // fluid particles with a fluid neighbour closer than dx/2, at the end
   double relative_mass_change = 0;
   double bytes_per_particle = 0;
 };

@@ -290,6 +290,28 @@ std::vector<Vec<Dim>> Simulation<Dim>::wall_forces_on_index(std::span<const std:
 }
 
 template <int Dim>
+Real Simulation<Dim>::close_fluid_fraction(Real distance) {
+  index_for_sampling();
+  const auto& cells = *sample_cells_;
+  const PositionsView<Dim> X = P_->positions();
+  const Real d2 = distance * distance;
+  const auto n = static_cast<std::int64_t>(P_->size());
+  std::int64_t fluid = 0, close = 0;  // integer sums: the same for any thread count
+#pragma omp parallel for schedule(dynamic, 1024) reduction(+ : fluid, close)
+  for (std::int64_t i = 0; i < n; ++i) {
+    const auto a = static_cast<std::size_t>(i);
+    if (!P_->is_fluid(a)) continue;
+    ++fluid;
+    bool near = false;
+    cells.for_each_neighbor_split(
+        X, a, false, [&](std::size_t, const Vec<Dim>&, Real r2) { near = near || r2 < d2; },
+        [](std::size_t, const Vec<Dim>&, Real) {});
+    close += near ? 1 : 0;
+  }
+  return fluid > 0 ? static_cast<Real>(close) / static_cast<Real>(fluid) : 0;
+}
+
+template <int Dim>
 std::vector<Vec<Dim>> Simulation<Dim>::boundary_forces() {
   const auto targets = wall_particles(nullptr);
   const auto f = sampled_wall_forces(targets);

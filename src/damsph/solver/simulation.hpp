@@ -126,6 +126,10 @@ class Simulation {
   std::vector<ProbeSample<Dim>> probe(const std::vector<Vec<Dim>>& points);
   // The pressure at each [[sensor]] of the case, Pa (output/sensors.hpp).
   std::vector<Real> sensor_pressures();
+  // The share of the fluid particles that have another fluid particle
+  // closer than `distance` (clumping: the initial lattice keeps every pair
+  // dx apart). 0 without fluid.
+  Real close_fluid_fraction(Real distance);
   // Runs `write` with the wall particles' density and pressure set to the
   // wall-side state the pair loop sees (mDBC: the ghost-node values, which
   // live only inside an evaluation; the integrators carry the step-start
