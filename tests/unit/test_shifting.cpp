@@ -85,6 +85,32 @@ struct Tank {
   }
 };
 
+// Gives the tank's walls mDBC ghost nodes: each wall particle's mirror
+// image through the faces x = 0, x = nx dx and z = 0 (both, at corners).
+void add_ghosts(Tank& t) {
+  Particles<2>& P = t.P;
+  P.enable_ghosts();
+  const double right = t.nx * kDx;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (P.is_fluid(i)) continue;
+    const double x = P.x[0][i], z = P.x[1][i];
+    P.ghost[0][i] = x < 0 ? -2 * x : (x > right ? 2 * (right - x) : 0);
+    P.ghost[1][i] = z < 0 ? -2 * z : 0;
+  }
+}
+
+// Lowest fluid height above the floor face z = 0 and smallest distance to a
+// side face, m.
+std::array<double, 2> closest_to_walls(const Tank& t) {
+  double floor = 1e9, side = 1e9;
+  for (std::size_t i = 0; i < t.P.size(); ++i) {
+    if (!t.P.is_fluid(i)) continue;
+    floor = std::min(floor, t.P.x[1][i]);
+    side = std::min({side, t.P.x[0][i], t.nx * kDx - t.P.x[0][i]});
+  }
+  return {floor, side};
+}
+
 ShiftingConfig fickian() {
   ShiftingConfig s;
   s.model = ShiftingKind::Fickian;
@@ -196,4 +222,39 @@ TEST(Shifting, TaylorCorrectionKeepsALinearField) {
               plain_rho, worst_u);
   EXPECT_LT(worst_rho, 0.2 * plain_rho);
   EXPECT_LT(worst_u, 0.2 * plain_rho / 25);
+}
+
+// A light wall side of the sum (wall densities doubled: an impact, exaggerated)
+// makes the shift push the first rows into the walls step after step; walls
+// that know their faces (ghost nodes) stop that at dx/4 (half the first
+// row's distance), and the shift still evens out the water.
+TEST(Shifting, WallsWithGhostNodesKeepTheShiftOffTheirFaces) {
+  auto heavy_walls = [](Tank& t) {
+    for (std::size_t i = 0; i < t.P.size(); ++i)
+      if (!t.P.is_fluid(i)) t.P.rho[i] = 2000;
+  };
+  Tank bare(20, 15, 0.1, 4), faced(20, 15, 0.1, 4);
+  heavy_walls(bare);
+  heavy_walls(faced);
+  add_ghosts(faced);
+  const double before = faced.nn_spread();
+  std::size_t cut = 0;
+  for (int k = 0; k < 100; ++k) {
+    bare.shift(fickian(), 0.05 * kH * kH);
+    heavy_walls(bare);
+    cut += faced.shift(fickian(), 0.05 * kH * kH).wall;
+    heavy_walls(faced);
+  }
+  const auto b = closest_to_walls(bare), f = closest_to_walls(faced);
+  std::printf(
+      "after 100 shifts with heavy walls: nearest fluid to the floor %.3f dx, to a side %.3f dx without faces; %.3f "
+      "and "
+      "%.3f dx with them (%zu shifts cut); spread %.4f -> %.4f dx\n",
+      b[0] / kDx, b[1] / kDx, f[0] / kDx, f[1] / kDx, cut, before, faced.nn_spread());
+  // Without faces the walls' light side lets the first rows sink below dx/4
+  // (the check can fail); with them none does.
+  EXPECT_LT(std::min(b[0], b[1]), 0.2 * kDx);
+  EXPECT_GE(std::min(f[0], f[1]), 0.25 * kDx - 1e-12);
+  EXPECT_GT(cut, 0u);
+  EXPECT_LT(faced.nn_spread(), before);
 }

@@ -21,7 +21,15 @@
 //   n_i = -G_i / |G_i|,   G_i = sum_j grad_i W_ij V_j
 // (the gradient of the kernel sum points into the water), as in Sun et al.
 // A particle with div r_i < splash_ratio * Dim (drops, thin jets) does not
-// shift. Every shift is capped at max_shift * dx.
+// shift. Walls that know their faces (mDBC: each wall particle's offset to
+// its ghost node is twice its distance to the face, along the face normal)
+// bound the shift: it never brings a fluid particle closer to a face than
+// dx/4 (half the first fluid row's distance on the lattice), nor closer than
+// it is. (A bound at dx/2 would ratchet the first rows, which sit near it,
+// off the walls: still water then moves.)
+// Without that, wherever the wall's side of the sum is light (wall densities
+// raised by an impact, corners, a one-row wet bed) the shift pushes fluid
+// into the wall a little every step. Every shift is capped at max_shift * dx.
 // Optional Taylor correction of the carried fields (off by default):
 //   f_i += grad f_i . dr_i,  grad f_i = sum_j (f_j - f_i) grad_i W_ij V_j
 // over fluid neighbours, for rho and v.
@@ -47,6 +55,7 @@ struct ShiftStats {
   Real max_shift = 0;       // largest |dr|, m
   std::size_t surface = 0;  // particles that kept only the tangential part
   std::size_t splash = 0;   // particles left in place
+  std::size_t wall = 0;     // particles whose shift toward a wall face was cut
 };
 
 // Work space kept between steps (no state: rewritten at every call).
@@ -150,10 +159,37 @@ void unconstrained_shift(const Particles<Dim>& P, const Neighbors& nb, const Ker
   }
 }
 
+// Cuts the part of fluid particle i's shift dr that would bring it closer
+// than dx/4 to the face of a wall neighbour with a ghost node (or closer
+// than it is, if it is already nearer). Faces behind i (round a corner) do
+// not bound it. Returns whether dr changed.
+template <int Dim, class Neighbors>
+bool keep_off_walls(const Particles<Dim>& P, const Neighbors& nb, const PositionsView<Dim>& X, std::size_t i, Real dx,
+                    Vec<Dim>& dr) {
+  bool cut = false;
+  nb.for_each_neighbor(X, i, [&](std::size_t j, const Vec<Dim>& xij, Real) {
+    if (P.is_fluid(j)) return;
+    Vec<Dim> g;
+    for (int d = 0; d < Dim; ++d) g[d] = P.ghost[d][j];
+    const Real glen = norm(g);
+    if (glen <= 0) return;
+    const Vec<Dim> n = g * (1 / glen);        // the face normal, into the fluid
+    const Real gap = dot(xij, n) - glen / 2;  // i's distance to the face
+    if (gap < 0) return;
+    const Real room = std::max(Real(0), gap - dx / 4);  // how much closer it may come
+    const Real along = dot(dr, n);
+    if (along >= -room) return;
+    dr = dr + n * (-room - along);
+    cut = true;
+  });
+  return cut;
+}
+
 // Pass 2: the free-surface region is every particle on the surface (its div
 // r below the threshold) and every fluid particle within its kernel support;
-// there the shift keeps its tangential part only. Splash does not move; each
-// shift is capped. Returns the largest shift and the particle counts.
+// there the shift keeps its tangential part only. Splash does not move; walls
+// with ghost nodes bound the shift (keep_off_walls); each shift is capped.
+// Returns the largest shift and the particle counts.
 template <int Dim, class Neighbors>
 ShiftStats constrain_shift(const Particles<Dim>& P, const Neighbors& nb, const ShiftingConfig& s, Real dx,
                            ShiftScratch<Dim>& w) {
@@ -161,9 +197,10 @@ ShiftStats constrain_shift(const Particles<Dim>& P, const Neighbors& nb, const S
   const PositionsView<Dim> X = P.positions();
   const Real cap = s.max_shift * dx;
   const Real div_surface = s.surface_ratio * Dim, div_splash = s.splash_ratio * Dim;
-  std::size_t surface = 0, splash = 0;
+  const bool faces = P.has_ghosts();
+  std::size_t surface = 0, splash = 0, wall = 0;
   Real max_dr2 = 0;
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : surface, splash) reduction(max : max_dr2)
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : surface, splash, wall) reduction(max : max_dr2)
   for (std::size_t i = 0; i < n; ++i) {
     if (!P.is_fluid(i)) continue;
     Vec<Dim> dr, nrm;
@@ -184,6 +221,7 @@ ShiftStats constrain_shift(const Particles<Dim>& P, const Neighbors& nb, const S
         ++surface;
         dr = dr - nrm * dot(dr, nrm);
       }
+      if (faces && keep_off_walls<Dim>(P, nb, X, i, dx, dr)) ++wall;
     }
     const Real len = norm(dr);
     if (len > cap) dr = dr * (cap / len);
@@ -205,6 +243,7 @@ ShiftStats constrain_shift(const Particles<Dim>& P, const Neighbors& nb, const S
   stats.max_shift = std::sqrt(max_dr2);
   stats.surface = surface;
   stats.splash = splash;
+  stats.wall = wall;
   return stats;
 }
 }  // namespace detail
