@@ -258,27 +258,3 @@ TEST(Shifting, WallsWithGhostNodesKeepTheShiftOffTheirFaces) {
   EXPECT_GT(cut, 0u);
   EXPECT_LT(faced.nn_spread(), before);
 }
-
-// "local" scaling: each particle's own speed in Sun et al.'s law. Water at
-// rest does not shift; water all at one speed U shifts exactly as the
-// "velocity" scaling with U_max = U (a power of two: the products round
-// alike in either order).
-TEST(Shifting, LocalScalingUsesEachParticlesSpeed) {
-  const double dt = 1e-4, U = 2.0;
-  auto s = fickian();
-  s.scaling = ShiftScaling::Local;
-  Tank still(16, 12, 0.2, 9);
-  EXPECT_EQ(still.shift(s, shifting_strength(s, kH, 99.0, dt)).max_shift, 0.0);
-  Tank local(16, 12, 0.2, 9), global(16, 12, 0.2, 9);
-  for (Tank* t : {&local, &global})
-    for (std::size_t i = 0; i < t->P.size(); ++i)
-      if (t->P.is_fluid(i)) t->P.v[0][i] = U;
-  const auto a = local.shift(s, shifting_strength(s, kH, 99.0, dt));
-  auto v = s;
-  v.scaling = ShiftScaling::Velocity;
-  const auto b = global.shift(v, shifting_strength(v, kH, U, dt));
-  EXPECT_GT(a.max_shift, 0.0);
-  EXPECT_EQ(local.P.x[0], global.P.x[0]);
-  EXPECT_EQ(local.P.x[1], global.P.x[1]);
-  EXPECT_EQ(a.max_shift, b.max_shift);
-}

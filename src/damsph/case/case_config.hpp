@@ -93,7 +93,7 @@ struct DiffusionConfig {
 
 // Particle shifting (physics/shifting.hpp).
 enum class ShiftingKind { None, Fickian };
-enum class ShiftScaling { Velocity, Fixed, Local };
+enum class ShiftScaling { Velocity, Fixed };
 const char* name_of(ShiftingKind);
 const char* name_of(ShiftScaling);
 

@@ -81,7 +81,6 @@ const char* name_of(ShiftScaling v) {
   switch (v) {
     case ShiftScaling::Velocity: return "velocity";
     case ShiftScaling::Fixed: return "fixed";
-    case ShiftScaling::Local: return "local";
   }
   return "?";
 }
@@ -944,7 +943,7 @@ void read_filter(Section& fs, FilterConfig& f) {
 void read_shifting(Section& ss, ShiftingConfig& sh) {
   sh.model = ss.choice<ShiftingKind>("model", ShiftingKind::None, choices({ShiftingKind::None, ShiftingKind::Fickian}));
   sh.scaling = ss.choice<ShiftScaling>("scaling", ShiftScaling::Velocity,
-                                       choices({ShiftScaling::Velocity, ShiftScaling::Fixed, ShiftScaling::Local}));
+                                       choices({ShiftScaling::Velocity, ShiftScaling::Fixed}));
   sh.coefficient = ss.real("coefficient", 1.0, 0, 100);
   sh.anticlump = ss.real("anticlump", 0.2, 0, 10);
   sh.exponent = static_cast<int>(ss.integer("exponent", 4, 0, 16));

@@ -10,10 +10,7 @@
 // pushed into it). D (m^2) is one of
 //   scaling "velocity": D = C (2h)^2 CFL Ma = 4 C h U_max dt   (Sun et al.:
 //     CFL Ma = U_max dt / h, with U_max the largest fluid speed of the step),
-//   scaling "fixed":    D = C h^2                              (Lind et al.),
-//   scaling "local":    D_i = 4 C h |v_i| dt, Sun et al.'s law with each
-//     particle's own speed: still water (a wet bed ahead of the wave) is
-//     not stirred by the speed of the fastest particle elsewhere.
+//   scaling "fixed":    D = C h^2                              (Lind et al.).
 // Free surface (Lind et al.): the divergence of position,
 //   div r_i = -sum_j (x_i - x_j) . grad_i W_ij V_j,
 // is Dim inside the fluid and about Dim/2 on the surface. A particle with
@@ -88,15 +85,9 @@ struct ShiftScratch {
   }
 };
 
-// D (m^2) for this step; for "local" scaling, D per m/s of a particle's
-// speed (u_max is not used).
+// D (m^2) for this step.
 inline Real shifting_strength(const ShiftingConfig& s, Real h, Real u_max, Real dt) {
-  switch (s.scaling) {
-    case ShiftScaling::Fixed: return s.coefficient * h * h;
-    case ShiftScaling::Local: return 4 * s.coefficient * h * dt;
-    case ShiftScaling::Velocity: break;
-  }
-  return 4 * s.coefficient * h * u_max * dt;
+  return s.scaling == ShiftScaling::Fixed ? s.coefficient * h * h : 4 * s.coefficient * h * u_max * dt;
 }
 
 // Largest fluid speed (a max reduction: the same for any thread count).
@@ -152,13 +143,7 @@ void unconstrained_shift(const Particles<Dim>& P, const Neighbors& nb, const Ker
       }
     });
     w.div[i] = div;
-    Real Di = D;
-    if (s.scaling == ShiftScaling::Local) {
-      Real u2 = 0;
-      for (int d = 0; d < Dim; ++d) u2 += P.v[d][i] * P.v[d][i];
-      Di = D * std::sqrt(u2);
-    }
-    Vec<Dim> dr = g * (-Di);
+    Vec<Dim> dr = g * (-D);
     const Real gn = norm(G);
     for (int d = 0; d < Dim; ++d) {
       w.dr[d][i] = dr[d];
