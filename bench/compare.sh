@@ -8,7 +8,10 @@
 # same machine load. Printed per case: particles, best force-evals/s of each
 # binary with 1 / 2 threads, peak RSS in bytes per particle (new binary,
 # 2 threads, over the whole run including frame writes, less the RSS of
-# `damsph --help`: the executable and its libraries), each binary's
+# `damsph --help`: the executable and its libraries), the same per added
+# particle (the marginal cost: the case against itself at twice the spacing,
+# both peaks over the whole run, so the code pages a run touches and other
+# fixed costs cancel), each binary's
 # 1 -> 2 thread speed-up (median over the repeats of the 2-thread run over
 # the 1-thread run of the same repeat), and new/old as the median of the
 # alternating pairs.
@@ -27,11 +30,13 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
 # One run: prints "force_evals_per_s particles peak_rss_kib".
+# Extra arguments go to `damsph run`.
 run_one() {
   local bin="$1" case_file="$2" threads="$3" out="$work/run"
+  shift 3
   rm -rf "$out"
   OMP_NUM_THREADS="$threads" /usr/bin/time -f '%M' -o "$work/rss" "$bin" run "$case_file" --out "$out" --threads "$threads" \
-    --quiet >/dev/null 2>"$work/err" || { cat "$work/err" >&2; return 1; }
+    --quiet "$@" >/dev/null 2>"$work/err" || { cat "$work/err" >&2; return 1; }
   python3 - "$out/summary.json" "$work/rss" <<'EOF'
 import json, sys
 s = json.load(open(sys.argv[1]))
@@ -41,10 +46,12 @@ EOF
 }
 
 base_kib=$(/usr/bin/time -f '%M' -o "$work/rss" "$new" --help >/dev/null 2>&1; tail -n1 "$work/rss")
-printf '%-11s %9s %21s %21s %9s %13s %13s\n' case particles "old M evals/s 1/2thr" "new M evals/s 1/2thr" "new B/pt" \
+printf '%-11s %9s %21s %21s %9s %9s %13s %13s\n' case particles "old M evals/s 1/2thr" "new M evals/s 1/2thr" "new B/pt" \
+  "marginal" \
   "1->2 old/new" "new/old 1/2"
 for name in $cases; do
   case_file="$here/cases/$name.toml"
+  coarse_dx=$(python3 -c 'import sys, tomllib; print(2 * tomllib.load(open(sys.argv[1], "rb"))["particles"]["dx"])' "$case_file")
   rows="$work/$name.rows"
   : >"$rows"
   for ((r = 0; r < repeats; ++r)); do
@@ -53,10 +60,14 @@ for name in $cases; do
       n=$(run_one "$new" "$case_file" "$t")
       echo "$t $o $n" >>"$rows"
     done
+    # The water need not fit the coarse lattice exactly: only the memory counts.
+    echo "c $(run_one "$new" "$case_file" 2 --set particles.dx="$coarse_dx" --set particles.fill=nearest)" >>"$rows"
   done
   python3 - "$rows" "$name" "$base_kib" <<'EOF'
 import statistics, sys
 rows = [l.split() for l in open(sys.argv[1])]
+coarse = [r for r in rows if r[0] == "c"]
+rows = [r for r in rows if r[0] != "c"]
 best = lambda t, k: max(float(r[k]) for r in rows if r[0] == t)
 ratio = lambda t: statistics.median(float(r[4]) / float(r[1]) for r in rows if r[0] == t)
 # 1 -> 2 threads: the median over the repeats of each binary's 2-thread run
@@ -65,9 +76,11 @@ ratio = lambda t: statistics.median(float(r[4]) / float(r[1]) for r in rows if r
 one, two = [r for r in rows if r[0] == "1"], [r for r in rows if r[0] == "2"]
 scaling = lambda k: statistics.median(float(b[k]) / float(a[k]) for a, b in zip(one, two))
 parts = int(rows[0][2])
-rss = (max(int(r[6]) for r in rows if r[0] == "2") - int(sys.argv[3])) * 1024 / parts
+peak = max(int(r[6]) for r in rows if r[0] == "2")
+rss = (peak - int(sys.argv[3])) * 1024 / parts
+marginal = (peak - max(int(r[3]) for r in coarse)) * 1024 / (parts - int(coarse[0][2]))
 print(f"{sys.argv[2]:<11} {parts:>9} {best('1',1)/1e6:>10.3f} / {best('2',1)/1e6:<8.3f} "
-      f"{best('1',4)/1e6:>10.3f} / {best('2',4)/1e6:<8.3f} {rss:>9.0f} {scaling(1):>6.2f} / {scaling(4):<4.2f} "
+      f"{best('1',4)/1e6:>10.3f} / {best('2',4)/1e6:<8.3f} {rss:>9.0f} {marginal:>9.0f} {scaling(1):>6.2f} / {scaling(4):<4.2f} "
       f"{ratio('1'):>6.2f} / {ratio('2'):<5.2f}")
 EOF
 done
