@@ -81,6 +81,13 @@ function(damsph_python_test name script)
 endfunction()
 if(DAMSPH_PYTHON)
   damsph_python_test(vtu_readback test_vtu_readback.py)
+  if(DAMSPH_MPI)
+    # A run on several ranks writes parallel sets (.pvtu), read back with VTK.
+    add_test(NAME pvtu_readback COMMAND ${DAMSPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_pvtu_readback.py
+                                        $<TARGET_FILE:damsph> ${PROJECT_SOURCE_DIR}
+                                        $<IF:$<BOOL:${MPIEXEC_EXECUTABLE}>,${MPIEXEC_EXECUTABLE},mpirun>)
+    set_tests_properties(pvtu_readback PROPERTIES LABELS "mpi;regression")
+  endif()
   damsph_python_test(plot_run test_plot_run.py)
   damsph_python_test(study_kernels test_study_kernels.py)
   damsph_python_test(geometry_command test_geometry_command.py)

@@ -6,7 +6,9 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -84,23 +86,114 @@ inline std::map<std::string, std::string> summary_figures(const std::filesystem:
   return m;
 }
 
+// The value of attribute `key` in the XML element text `tag` ("" if none).
+inline std::string xml_attribute(const std::string& tag, const std::string& key) {
+  const auto k = tag.find(" " + key + "=\"");
+  if (k == std::string::npos) return "";
+  const auto v = k + key.size() + 3;
+  return tag.substr(v, tag.find('"', v) - v);
+}
+
+// Every XML element `<name ...>` of `text`, as the text of its start tag.
+inline std::vector<std::string> xml_tags(const std::string& text, const std::string& name) {
+  std::vector<std::string> tags;
+  const std::string open = "<" + name + " ";
+  const auto end = text.find("<AppendedData");  // the raw bytes after it are no XML
+  for (auto p = text.find(open); p != std::string::npos && p < end; p = text.find(open, p + 1))
+    tags.push_back(text.substr(p, text.find('>', p) - p));
+  return tags;
+}
+
+// A frame part as damsph writes it (a .vtu with raw appended arrays, or a
+// .pvtu whose pieces are such files), read without VTK: its time and each
+// point array's bytes (positions as "Points"), the pieces' arrays joined
+// in piece order. The cell arrays are left out: a piece numbers its own.
+struct FramePart {
+  std::string time;
+  std::map<std::string, std::string> arrays;
+};
+
+inline FramePart read_frame_part(const std::filesystem::path& file) {
+  const std::string text = read_text(file);
+  FramePart part;
+  if (file.extension() == ".pvtu") {
+    for (const auto& tag : xml_tags(text, "Piece")) {
+      const FramePart piece = read_frame_part(file.parent_path() / xml_attribute(tag, "Source"));
+      part.time = piece.time;
+      for (const auto& [name, bytes] : piece.arrays) part.arrays[name] += bytes;
+    }
+    return part;
+  }
+  const auto t = text.find("Name=\"TimeValue\"");
+  if (t != std::string::npos) part.time = text.substr(text.find('>', t) + 1, text.find('<', t) - text.find('>', t) - 1);
+  const auto data = text.find("<AppendedData encoding=\"raw\">");
+  if (data == std::string::npos) return part;
+  const auto start = text.find('_', data) + 1;
+  for (const auto& tag : xml_tags(text, "DataArray")) {
+    const std::string name = xml_attribute(tag, "Name"), offset = xml_attribute(tag, "offset");
+    if (offset.empty() || name == "connectivity" || name == "offsets" || name == "types") continue;
+    const auto at = start + std::stoull(offset);
+    std::uint64_t bytes = 0;
+    if (at + sizeof bytes > text.size()) continue;
+    std::memcpy(&bytes, text.data() + at, sizeof bytes);
+    part.arrays[name] = text.substr(at + sizeof bytes, bytes);
+  }
+  return part;
+}
+
+// The frames of two run folders hold the same particles with the same bits:
+// the same timesteps and parts in frames.pvd, each part's time and point
+// arrays equal, whether a part is one .vtu or a .pvtu of pieces (a run on
+// several ranks); returns how many parts were compared.
+inline std::size_t expect_same_frames(const std::filesystem::path& a, const std::filesystem::path& b) {
+  auto series = [](const std::filesystem::path& run) {
+    std::vector<std::pair<std::string, std::string>> v;  // (timestep + part name, file)
+    for (const auto& tag : xml_tags(read_text(run / "frames.pvd"), "DataSet"))
+      v.emplace_back(xml_attribute(tag, "timestep") + " " + xml_attribute(tag, "name"), xml_attribute(tag, "file"));
+    return v;
+  };
+  const auto sa = series(a), sb = series(b);
+  EXPECT_EQ(sa.size(), sb.size()) << "frames.pvd of " << a << " and " << b;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < std::min(sa.size(), sb.size()); ++k) {
+    EXPECT_EQ(sa[k].first, sb[k].first) << "frames.pvd entry " << k;
+    const FramePart pa = read_frame_part(a / sa[k].second), pb = read_frame_part(b / sb[k].second);
+    EXPECT_FALSE(pa.arrays.empty()) << sa[k].second << " in " << a << " holds no arrays";
+    EXPECT_EQ(pa.time, pb.time) << sa[k].second;
+    EXPECT_TRUE(pa.arrays == pb.arrays) << sa[k].second << " in " << a << " and " << sb[k].second << " in " << b
+                                        << " hold different particles";
+    ++n;
+  }
+  return n;
+}
+
 // The same output files in both run folders, byte for byte (the log, the
-// summary and the checkpoints aside); returns how many were compared.
-inline std::size_t expect_same_files(const std::filesystem::path& a, const std::filesystem::path& b) {
+// summary and the checkpoints aside); returns how many were compared. With
+// `frames_by_content` the frames (frames/ and frames.pvd) are compared
+// with expect_same_frames instead, for folders whose frames may differ in
+// form (one file a part, or pieces) but not in what they hold.
+inline std::size_t expect_same_files(const std::filesystem::path& a, const std::filesystem::path& b,
+                                     bool frames_by_content = false) {
   namespace fs = std::filesystem;
   std::size_t n = 0;
+  auto skipped = [&](const std::string& name) {
+    return name == "damsph.log" || name == "summary.json" || name.rfind("checkpoints", 0) == 0 ||
+           (frames_by_content && (name == "frames.pvd" || name.rfind("frames", 0) == 0));
+  };
+  if (frames_by_content) n += expect_same_frames(a, b);
   for (const auto& e : fs::recursive_directory_iterator(a)) {
     if (!e.is_regular_file()) continue;
     const auto rel = fs::relative(e.path(), a);
     const auto name = rel.string();
-    if (name == "damsph.log" || name == "summary.json" || name.rfind("checkpoints", 0) == 0) continue;
+    if (skipped(name)) continue;
     EXPECT_TRUE(fs::exists(b / rel)) << name << " missing in " << b;
     EXPECT_TRUE(read_text(e.path()) == read_text(b / rel)) << name << " differs in " << b;
     ++n;
   }
   for (const auto& e : fs::recursive_directory_iterator(b)) {
     const auto rel = fs::relative(e.path(), b);
-    if (e.is_regular_file() && rel.string().rfind("checkpoints", 0) != 0) {
+    if (e.is_regular_file() && rel.string().rfind("checkpoints", 0) != 0 &&
+        !(frames_by_content && rel.string().rfind("frames", 0) == 0)) {
       EXPECT_TRUE(fs::exists(a / rel)) << rel << " only in " << b;
     }
   }

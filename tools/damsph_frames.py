@@ -1,5 +1,6 @@
-"""Reading damsph run folders: the .pvd series, VTU frames (with VTK's own
-reader, as ParaView does) and the resolved case."""
+"""Reading damsph run folders: the .pvd series, VTU frames and the parallel
+sets (.pvtu) of runs on several ranks (with VTK's own readers, as ParaView
+does) and the resolved case."""
 import os
 import tomllib
 import xml.etree.ElementTree as ET
@@ -26,7 +27,9 @@ def frame_list(run_dir):
 
 
 def _read_vtu(path):
-    r = vtk.vtkXMLUnstructuredGridReader()
+    # A run on several MPI ranks writes each part as a parallel set (.pvtu),
+    # whose pieces VTK's parallel reader joins in piece order.
+    r = vtk.vtkXMLPUnstructuredGridReader() if path.endswith(".pvtu") else vtk.vtkXMLUnstructuredGridReader()
     r.SetFileName(path)
     r.Update()
     grid = r.GetOutput()

@@ -33,10 +33,12 @@ Result sh(const std::string& script) {
   if (!damsph::mpi_built()) GTEST_SKIP() << "built without MPI (DAMSPH_MPI=OFF)"
 
 // The same files in both folders, byte for byte (the log, the summary and
-// the checkpoints aside), at least `min_files` of them, and the same summary
+// the checkpoints aside), and the same particles in every frame (a run on
+// several ranks writes each frame part as a .pvtu of one piece per rank), at
+// least `min_files` of them (a frame part counts one), and the same summary
 // figures (the ranks and the exchange's clock time aside).
 void expect_same_outputs(const fs::path& a, const fs::path& b, std::size_t min_files) {
-  EXPECT_GE(damsph::test::expect_same_files(a, b), min_files);
+  EXPECT_GE(damsph::test::expect_same_files(a, b, true), min_files);
   EXPECT_EQ(damsph::test::summary_figures(a, {"ranks", "rate_exchange_seconds"}),
             damsph::test::summary_figures(b, {"ranks", "rate_exchange_seconds"}));
 }
@@ -60,6 +62,13 @@ void expect_rank_counts_agree(const std::string& name, const std::string& text, 
     ASSERT_EQ(res.code, 0) << n << " ranks: " << res.output;
     EXPECT_TRUE(res.output.empty()) << n << " ranks, --quiet: " << res.output;
     EXPECT_EQ(damsph::summary_field(read_text(out / "summary.json"), "ranks"), std::to_string(n));
+    // One piece a rank, the parallel set listing them; one rank, one file.
+    const auto frame0 = out / "frames" / (n > 1 ? "fluid_00000.pvtu" : "fluid_00000.vtu");
+    EXPECT_TRUE(fs::is_regular_file(frame0)) << frame0;
+    if (n > 1) {
+      EXPECT_TRUE(fs::is_regular_file(out / "frames" / ("walls_00000_p" + std::to_string(n - 1) + ".vtu")));
+      EXPECT_FALSE(fs::exists(out / "frames" / ("fluid_00000_p" + std::to_string(n) + ".vtu")));
+    }
     expect_same_outputs(plain, out, min_files);
   }
   fs::remove_all(dir);

@@ -170,14 +170,45 @@ std::string vtu_header(const std::vector<Array>& points, const std::vector<Array
   s += "    </Piece>\n  </UnstructuredGrid>\n  <AppendedData encoding=\"raw\">\n   _";
   return s;
 }
+
+// The store indices [lo, hi) that hold a piece of a set, and its size.
+struct StoreRange {
+  std::size_t lo = 0, hi = 0, n = 0;
+};
+
+StoreRange piece_range(const Pick& pick, std::size_t size, VtuPiece piece) {
+  std::size_t m = 0;  // members of the set
+  for (std::size_t i = 0; i < size; ++i) m += pick(i) ? 1 : 0;
+  const std::size_t first = piece.index * m / piece.count, last = (piece.index + 1) * m / piece.count;
+  StoreRange r{size, size, last - first};
+  std::size_t k = 0;  // members before store index i
+  for (std::size_t i = 0; i < size; ++i) {
+    if (!pick(i)) continue;
+    if (k == first) r.lo = i;
+    if (k == last) {
+      r.hi = i;
+      break;
+    }
+    ++k;
+  }
+  if (r.n == 0) r.lo = r.hi;
+  return r;
+}
+
+// The position array of a store's files.
+template <int Dim>
+std::vector<Array> point_arrays(const Particles<Dim>& P) {
+  return {real_array<Dim>("Points", std::get<0>(P.registry.find("position")->components))};
+}
 }  // namespace
 
 template <int Dim>
-void write_vtu(const std::filesystem::path& path, const Particles<Dim>& P, double time, ParticleSet which) {
+void write_vtu(const std::filesystem::path& path, const Particles<Dim>& P, double time, ParticleSet which,
+               VtuPiece piece) {
   const Pick pick{which, P.kind};
-  std::size_t n = 0;  // points in this file
-  for (std::size_t i = 0; i < P.size(); ++i) n += pick(i) ? 1 : 0;
-  const std::vector<Array> points{real_array<Dim>("Points", std::get<0>(P.registry.find("position")->components))};
+  const StoreRange range = piece_range(pick, P.size(), piece);
+  const std::size_t n = range.n;  // points in this file
+  const std::vector<Array> points = point_arrays(P);
   const std::vector<Array> fields = field_arrays(P);
   const std::vector<Array> cells = cell_arrays();
   const std::string header = vtu_header(points, fields, cells, n, time);
@@ -196,8 +227,8 @@ void write_vtu(const std::filesystem::path& path, const Particles<Dim>& P, doubl
         f.write(reinterpret_cast<const char*>(&bytes), sizeof bytes);
         // Stored arrays walk the whole store and keep the picked particles;
         // cell arrays are generated for the n points.
-        const std::size_t end = group == &cells ? n : P.size();
-        for (std::size_t i0 = 0; i0 < end; i0 += chunk) {
+        const std::size_t begin = group == &cells ? 0 : range.lo, end = group == &cells ? n : range.hi;
+        for (std::size_t i0 = begin; i0 < end; i0 += chunk) {
           const std::size_t i1 = std::min(end, i0 + chunk);
           const std::size_t len = group == &cells ? fill_cells(a, i0, i1, buf) : fill_stored<Dim>(a, pick, i0, i1, buf);
           f.write(buf.data(), static_cast<std::streamsize>(len));
@@ -208,6 +239,26 @@ void write_vtu(const std::filesystem::path& path, const Particles<Dim>& P, doubl
     if (!f) throw std::runtime_error("write failed: " + tmp.string());
   }
   std::filesystem::rename(tmp, path);
+}
+
+template <int Dim>
+void write_pvtu(const std::filesystem::path& path, const Particles<Dim>& P, const std::vector<std::string>& pieces) {
+  auto declare = [](const std::vector<Array>& group) {
+    std::string h;
+    for (const auto& a : group)
+      h += fmt::format("      <PDataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\"/>\n", a.vtk_type, a.name,
+                       a.components);
+    return h;
+  };
+  std::string s;
+  s += "<?xml version=\"1.0\"?>\n";
+  s += "<VTKFile type=\"PUnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
+  s += "  <PUnstructuredGrid GhostLevel=\"0\">\n";
+  s += "    <PPointData Scalars=\"density\" Vectors=\"velocity\">\n" + declare(field_arrays(P)) + "    </PPointData>\n";
+  s += "    <PPoints>\n" + declare(point_arrays(P)) + "    </PPoints>\n";
+  for (const auto& f : pieces) s += fmt::format("    <Piece Source=\"{}\"/>\n", f);
+  s += "  </PUnstructuredGrid>\n</VTKFile>\n";
+  write_file_atomic(path, s);
 }
 
 void PvdSeries::add(double time, std::vector<PvdPart> parts) {
@@ -225,7 +276,9 @@ void PvdSeries::add(double time, std::vector<PvdPart> parts) {
   write_file_atomic(pvd_, s);
 }
 
-template void write_vtu<2>(const std::filesystem::path&, const Particles<2>&, double, ParticleSet);
-template void write_vtu<3>(const std::filesystem::path&, const Particles<3>&, double, ParticleSet);
+template void write_vtu<2>(const std::filesystem::path&, const Particles<2>&, double, ParticleSet, VtuPiece);
+template void write_vtu<3>(const std::filesystem::path&, const Particles<3>&, double, ParticleSet, VtuPiece);
+template void write_pvtu<2>(const std::filesystem::path&, const Particles<2>&, const std::vector<std::string>&);
+template void write_pvtu<3>(const std::filesystem::path&, const Particles<3>&, const std::vector<std::string>&);
 
 }  // namespace damsph

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <sstream>
 #include <system_error>
@@ -45,9 +46,64 @@ void CsvFile::append(const std::string& rows) {
   length_ += rows.size();
 }
 
-std::vector<PvdPart> frame_parts(std::size_t k) {
-  return {{"fluid", fmt::format("frames/fluid_{:05d}.vtu", k)}, {"walls", fmt::format("frames/walls_{:05d}.vtu", k)}};
+namespace {
+constexpr const char* frame_blocks[] = {"fluid", "walls"};
+
+std::string piece_file(const char* block, std::size_t k, std::size_t r) {
+  return fmt::format("{}_{:05d}_p{}.vtu", block, k, r);
 }
+
+// The frame number of a file in frames/ ("fluid_00012.vtu",
+// "walls_00012_p3.vtu", "fluid_00012.pvtu.tmp"), or none.
+std::optional<std::size_t> frame_number(const std::string& name) {
+  for (const char* block : frame_blocks) {
+    const std::string prefix = std::string(block) + "_";
+    if (name.rfind(prefix, 0) != 0) continue;
+    std::size_t i = prefix.size(), k = 0;
+    if (i >= name.size() || !std::isdigit(static_cast<unsigned char>(name[i]))) return std::nullopt;
+    for (; i < name.size() && std::isdigit(static_cast<unsigned char>(name[i])); ++i)
+      k = k * 10 + static_cast<std::size_t>(name[i] - '0');
+    if (i < name.size() && (name[i] == '.' || name[i] == '_')) return k;
+  }
+  return std::nullopt;
+}
+}  // namespace
+
+std::vector<PvdPart> frame_parts(std::size_t k, std::size_t pieces) {
+  const char* ext = pieces > 1 ? "pvtu" : "vtu";
+  std::vector<PvdPart> parts;
+  for (const char* block : frame_blocks) parts.push_back({block, fmt::format("frames/{}_{:05d}.{}", block, k, ext)});
+  return parts;
+}
+
+std::vector<PvdPart> frame_parts_on_disk(const fs::path& out, std::size_t k) {
+  auto parallel = frame_parts(k, 2);
+  return fs::is_regular_file(out / parallel[0].file) ? parallel : frame_parts(k);
+}
+
+std::vector<fs::path> frame_files_from(const fs::path& out, std::size_t k) {
+  std::vector<fs::path> files;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(out / "frames", ec)) {
+    const auto n = frame_number(e.path().filename().string());
+    if (n && *n >= k) files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+template <int Dim>
+void write_frame_pieces(Simulation<Dim>& sim, const fs::path& out, std::size_t k, VtuPiece piece) {
+  sim.refresh_pressure();
+  const fs::path dir = out / "frames";
+  write_vtu<Dim>(dir / piece_file("fluid", k, piece.index), sim.particles(), sim.time(), ParticleSet::Fluid, piece);
+  sim.with_wall_state([&] {
+    write_vtu<Dim>(dir / piece_file("walls", k, piece.index), sim.particles(), sim.time(), ParticleSet::Walls, piece);
+  });
+}
+
+template void write_frame_pieces<2>(Simulation<2>&, const fs::path&, std::size_t, VtuPiece);
+template void write_frame_pieces<3>(Simulation<3>&, const fs::path&, std::size_t, VtuPiece);
 
 template <int Dim>
 RunWriters<Dim>::RunWriters(const CaseConfig& c, const fs::path& out, const CsvLengths* resume,
@@ -58,7 +114,7 @@ RunWriters<Dim>::RunWriters(const CaseConfig& c, const fs::path& out, const CsvL
   // folder whose frames were removed or are laid out otherwise would get a
   // series naming missing files.
   for (std::size_t k = 0; k < frame_times.size(); ++k)
-    for (const auto& part : frame_parts(k))
+    for (const auto& part : frame_parts_on_disk(out, k))
       if (!fs::is_regular_file(out / part.file))
         throw OutputError(fmt::format("'{}' is missing; the checkpoint lists {} frames (the run folder was changed)",
                                       (out / part.file).string(), frame_times.size()));
@@ -101,7 +157,7 @@ RunWriters<Dim>::RunWriters(const CaseConfig& c, const fs::path& out, const CsvL
     open(sensors_, "sensors.csv", header + "\n", resume ? resume->sensors : 0);
   }
   for (std::size_t k = 0; k < frame_times.size(); ++k) {
-    pvd_.add(frame_times[k], frame_parts(k));
+    pvd_.add(frame_times[k], frame_parts_on_disk(out, k));
     frame_times_.push_back(frame_times[k]);
   }
 }
@@ -250,11 +306,20 @@ std::uint32_t RunWriters<Dim>::profiles(const Simulation<Dim>& sim, std::uint32_
 }
 
 template <int Dim>
-void RunWriters<Dim>::frame(Simulation<Dim>& sim) {
-  auto parts = frame_parts(frame_times_.size());
-  sim.refresh_pressure();
-  write_vtu<Dim>(out_ / parts[0].file, sim.particles(), sim.time(), ParticleSet::Fluid);
-  sim.with_wall_state([&] { write_vtu<Dim>(out_ / parts[1].file, sim.particles(), sim.time(), ParticleSet::Walls); });
+void RunWriters<Dim>::frame(Simulation<Dim>& sim, std::size_t pieces) {
+  const std::size_t k = frame_times_.size();
+  auto parts = frame_parts(k, pieces);
+  if (pieces > 1) {
+    for (std::size_t b = 0; b < parts.size(); ++b) {
+      std::vector<std::string> files;
+      for (std::size_t r = 0; r < pieces; ++r) files.push_back(piece_file(frame_blocks[b], k, r));
+      write_pvtu<Dim>(out_ / parts[b].file, sim.particles(), files);
+    }
+  } else {
+    sim.refresh_pressure();
+    write_vtu<Dim>(out_ / parts[0].file, sim.particles(), sim.time(), ParticleSet::Fluid);
+    sim.with_wall_state([&] { write_vtu<Dim>(out_ / parts[1].file, sim.particles(), sim.time(), ParticleSet::Walls); });
+  }
   pvd_.add(sim.time(), std::move(parts));
   frame_times_.push_back(sim.time());
 }

@@ -37,8 +37,22 @@ class CsvFile {
 
 // The files of frame k relative to the run folder, as frames.pvd lists
 // them: frames/fluid_NNNNN.vtu (block "fluid") and frames/walls_NNNNN.vtu
-// (block "walls", the tank and every obstacle).
-std::vector<PvdPart> frame_parts(std::size_t k);
+// (block "walls", the tank and every obstacle); written in `pieces` > 1
+// pieces (one per MPI rank), the parallel sets frames/fluid_NNNNN.pvtu and
+// frames/walls_NNNNN.pvtu, whose piece r is frames/fluid_NNNNN_pR.vtu.
+std::vector<PvdPart> frame_parts(std::size_t k, std::size_t pieces = 1);
+// The parts of frame k as the run folder holds them (a run resumed on
+// another rank count has frames of both forms): the parallel sets where the
+// fluid's .pvtu is there, else the plain files.
+std::vector<PvdPart> frame_parts_on_disk(const std::filesystem::path& out, std::size_t k);
+// Every file of frames k and later in the run folder (both forms, their
+// pieces and any temporary a kill left), for a resumed run to remove.
+std::vector<std::filesystem::path> frame_files_from(const std::filesystem::path& out, std::size_t k);
+
+// This rank's piece of both parts of frame k, on every rank of a run on
+// several ranks; the first rank's RunWriters::frame then lists the pieces.
+template <int Dim>
+void write_frame_pieces(Simulation<Dim>& sim, const std::filesystem::path& out, std::size_t k, VtuPiece piece);
 
 // The CSV files of a run and their checkpointed lengths (0: not written).
 struct CsvLengths {
@@ -62,7 +76,10 @@ class RunWriters {
   void filtered_sensors();
   // Profiles whose time has come; returns the next profile index.
   std::uint32_t profiles(const Simulation<Dim>& sim, std::uint32_t next);
-  void frame(Simulation<Dim>& sim);
+  // Frame number frame_times().size(): both files, or with `pieces` > 1 the
+  // .pvtu of each part (its pieces written before, by write_frame_pieces),
+  // then the .pvd.
+  void frame(Simulation<Dim>& sim, std::size_t pieces = 1);
 
   CsvLengths lengths() const;
   const std::vector<double>& frame_times() const { return frame_times_; }

@@ -193,12 +193,8 @@ RunState read_checkpoint(const fs::path& path, Simulation<Dim>& sim) {
 // not write again (it writes the rest anew, with the same names).
 void remove_after_checkpoint(const fs::path& out, const RunState& st) {
   std::error_code ec;
-  for (std::size_t k = st.frame_times.size();; ++k) {
-    bool any = false;
-    for (const auto& part : frame_parts(k))  // and a part a kill left half-written
-      for (const auto& f : {out / part.file, out / (part.file + ".tmp")}) any = fs::remove(f, ec) || any;
-    if (!any) break;
-  }
+  // Both forms (a run on other rank counts), pieces, and parts a kill left half-written.
+  for (const auto& f : frame_files_from(out, st.frame_times.size())) fs::remove(f, ec);
   for (std::size_t k = st.schedule.next_profile;; ++k) {
     const auto f = out / "profiles" / fmt::format("profile_{:02d}.csv", k);
     if (!fs::exists(f, ec)) break;
@@ -290,16 +286,23 @@ struct Session {
   RunWriters<Dim>* writers;
   RunSummary& s;
   std::chrono::steady_clock::time_point wall0;
-  Real eps;  // time tolerance of the schedule
+  Real eps;                // time tolerance of the schedule
+  std::size_t frames = 0;  // frames written so far (the run's, not this session's)
 
   double wall() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); }
 
   // Every output due now; `at_end` adds what the last step did not write.
   void write_outputs(bool at_end) {
-    if (!writers) return;
     auto& sch = st.schedule;
     const Real t = sim.time();
     auto due = [&](const Cadence& k) { return at_end ? k.missing_at_end(t) : k.due(t, eps); };
+    if (!writers) {  // another rank than the first: its frame pieces only
+      if (c.output.frames && due(sch.frames)) {
+        frame();
+        sch.frames.written(t, eps);
+      }
+      return;
+    }
     sch.next_profile = writers->profiles(sim, sch.next_profile);
     if (!c.gauges.empty() && due(sch.gauges)) {
       writers->gauges(sim);
@@ -322,9 +325,27 @@ struct Session {
       sch.sensors.written(t, eps);
     }
     if (c.output.frames && due(sch.frames)) {
-      writers->frame(sim);
+      frame();
       sch.frames.written(t, eps);
     }
+  }
+
+  // One frame; on several ranks every rank writes its piece of it.
+  void frame() {
+    const Ranks& ranks = sim.ranks();
+    ++frames;
+    if (ranks.size == 1) {
+      writers->frame(sim);
+      return;
+    }
+    // The folder is ready (made, or cleared of a killed run's later frames)
+    // before a rank writes into it, and every piece is there before the
+    // .pvtu names it.
+    (void)ranks.any(false);
+    write_frame_pieces(sim, opt.out, frames - 1,
+                       {static_cast<std::size_t>(ranks.rank), static_cast<std::size_t>(ranks.size)});
+    (void)ranks.any(false);
+    if (writers) writers->frame(sim, static_cast<std::size_t>(ranks.size));
   }
 
   void checkpoint() {
@@ -532,7 +553,8 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
   RunSummary s = begin_summary(c, opt, sim, st, resume_from, logs.log);
   if (root) write_file_atomic(opt.out / "summary.json", summary_json(c, s));
 
-  Session<Dim> session{c, opt, sim, st, writers ? &*writers : nullptr, s, wall0, 1e-12 * c.time.end};
+  Session<Dim> session{
+      c, opt, sim, st, writers ? &*writers : nullptr, s, wall0, 1e-12 * c.time.end, st.frame_times.size()};
   if (!resuming) session.write_outputs(false);
   const auto bad = step_to_end(session, logs.progress);
   finish_run(session, bad, logs.log);
