@@ -139,6 +139,7 @@ struct Args {
   std::string case_file, out_dir, suite_name;
   std::vector<std::string> sets;
   int threads = 0;
+  bool frozen_split = false;
   bool force = false, quiet = false, quick = false;
   CLI::App *check = nullptr, *run = nullptr, *resume = nullptr, *geometry = nullptr, *kernels = nullptr,
            *sweep = nullptr, *validate = nullptr;
@@ -161,6 +162,11 @@ void force_flag(CLI::App* c, Args& a, const std::string& what = "replace an exis
   c->add_flag("--force", a.force, what);
 }
 void quiet_flag(CLI::App* c, Args& a) { c->add_flag("--quiet", a.quiet, "no log lines or progress on the terminal"); }
+void frozen_split_flag(CLI::App* c, Args& a) {
+  c->add_flag("--frozen-rank-split", a.frozen_split,
+              "on several MPI ranks, keep the first split of the rate pass instead of rebalancing every pass "
+              "(to measure the rebalancing; the same results)");
+}
 
 void add_commands(CLI::App& app, Args& a) {
   const std::string set_example = "override a key, e.g. --set particles.dx=0.005 (repeatable)";
@@ -175,6 +181,7 @@ void add_commands(CLI::App& app, Args& a) {
   threads_option(run, a);
   force_flag(run, a);
   quiet_flag(run, a);
+  frozen_split_flag(run, a);
 
   auto* resume = a.resume =
       app.add_subcommand("resume", "continue a stopped or interrupted run from its last checkpoint");
@@ -182,6 +189,7 @@ void add_commands(CLI::App& app, Args& a) {
   set_option(resume, a, "time.end=T extends the run (the only change allowed; repeatable)");
   threads_option(resume, a);
   quiet_flag(resume, a);
+  frozen_split_flag(resume, a);
 
   auto* geometry = a.geometry =
       app.add_subcommand("geometry", "write the initial particles (VTU) and a preview PNG, without running");
@@ -312,6 +320,7 @@ int dispatch(const Args& a) {
     damsph::RunOptions opt;
     opt.progress = !a.quiet;
     opt.console_log = !a.quiet;
+    opt.frozen_rank_split = a.frozen_split;
     return run_exit_code(damsph::resume_run(a.out_dir, a.sets, opt));
   }
   const damsph::CaseConfig cfg = damsph::read_case(a.case_file, a.sets);
@@ -328,6 +337,7 @@ int dispatch(const Args& a) {
   opt.force = a.force;
   opt.progress = !a.quiet;
   opt.console_log = !a.quiet;
+  opt.frozen_rank_split = a.frozen_split;
   return run_exit_code(damsph::run_case(cfg, opt));
 }
 

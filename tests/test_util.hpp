@@ -66,7 +66,8 @@ inline ShellResult shell(const std::string& env, const std::string& script) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
-// summary.json's figures by key, but those of the wall clock, the memory
+// summary.json's figures by key, but those of the wall clock (every
+// `*_seconds`, the rates and the ranks' imbalance), the memory
 // measured (bytes_per_particle: the process's peak RSS), the thread count,
 // the checkpoint and the keys in `also_skip`.
 inline std::map<std::string, std::string> summary_figures(const std::filesystem::path& run,
@@ -77,9 +78,10 @@ inline std::map<std::string, std::string> summary_figures(const std::filesystem:
     const auto q = line.find("\": ");
     if (q == std::string::npos) continue;
     const auto key = line.substr(line.find('"') + 1, q - line.find('"') - 1);
-    if (key == "wall_seconds" || key.find("per_second") != std::string::npos || key == "heartbeat" ||
-        key == "step_seconds" || key == "step_ns_per_particle" || key == "checkpoint" || key == "threads" ||
-        key == "bytes_per_particle" || std::find(also_skip.begin(), also_skip.end(), key) != also_skip.end())
+    const bool clock = key.ends_with("_seconds") || key.find("per_second") != std::string::npos ||
+                       key == "step_ns_per_particle" || key == "rate_imbalance" || key == "heartbeat";
+    if (clock || key == "checkpoint" || key == "threads" || key == "bytes_per_particle" ||
+        std::find(also_skip.begin(), also_skip.end(), key) != also_skip.end())
       continue;
     m[key] = line.substr(q + 3);
   }

@@ -39,8 +39,7 @@ Result sh(const std::string& script) {
 // figures (the ranks and the exchange's clock time aside).
 void expect_same_outputs(const fs::path& a, const fs::path& b, std::size_t min_files) {
   EXPECT_GE(damsph::test::expect_same_files(a, b, true), min_files);
-  EXPECT_EQ(damsph::test::summary_figures(a, {"ranks", "rate_exchange_seconds"}),
-            damsph::test::summary_figures(b, {"ranks", "rate_exchange_seconds"}));
+  EXPECT_EQ(damsph::test::summary_figures(a, {"ranks"}), damsph::test::summary_figures(b, {"ranks"}));
 }
 
 // The plain run (no mpirun), then the same case on each rank count; every
@@ -146,6 +145,27 @@ TEST(MpiRanks, FloatingBody2dSameBitsOn2And3Ranks) {
 TEST(MpiRanks, Obstacle3dSameBitsOn2And3Ranks) {
   SKIP_WITHOUT_MPI();
   expect_rank_counts_agree("mpi_box3d", box_3d_case(), {2, 3}, 8);
+}
+
+// The first split kept (--frozen-rank-split) moves work between ranks, not
+// results; the imbalance figure is the slowest rank's time over the mean, so
+// between 1 and the rank count.
+TEST(MpiRanks, FrozenRankSplitSameBitsAndItsImbalance) {
+  SKIP_WITHOUT_MPI();
+  const auto dir = damsph::test::temp_dir("mpi_frozen");
+  const auto file = damsph::test::write_text(dir / "case.toml", box_3d_case());
+  auto res = sh("$D run " + file.string() + " --out " + (dir / "plain").string() + " --quiet --threads 1");
+  ASSERT_EQ(res.code, 0) << res.output;
+  const auto out = dir / "np3";
+  res = sh("$M -np 3 $D run " + file.string() + " --out " + out.string() + " --quiet --threads 1 --frozen-rank-split");
+  ASSERT_EQ(res.code, 0) << res.output;
+  expect_same_outputs(dir / "plain", out, 8);
+  const auto summary = read_text(out / "summary.json");
+  const double imbalance = std::stod(damsph::summary_field(summary, "rate_imbalance"));
+  EXPECT_GE(imbalance, 1.0);
+  EXPECT_LE(imbalance, 3.0);
+  EXPECT_GT(std::stod(damsph::summary_field(summary, "rate_pass_seconds")), 0);
+  fs::remove_all(dir);
 }
 
 // Two ranks of two threads each against the plain one-thread run.

@@ -126,6 +126,9 @@ TEST(Cli, SummaryHoldsEveryFigureAsJson) {
                                       "threads",
                                       "ranks",
                                       "rate_exchange_seconds",
+                                      "rate_imbalance",
+                                      "rank_split_seconds",
+                                      "rate_pass_seconds",
                                       "step_seconds",
                                       "step_ns_per_particle",
                                       "particle_steps_per_second",
@@ -157,6 +160,11 @@ TEST(Cli, SummaryHoldsEveryFigureAsJson) {
   EXPECT_EQ(j["threads"], 1);
   EXPECT_EQ(j["ranks"], 1);  // no mpirun
   EXPECT_EQ(j["rate_exchange_seconds"], 0);
+  EXPECT_EQ(j["rate_imbalance"], 1);  // one rank: balanced by definition
+  EXPECT_EQ(j["rank_split_seconds"], 0);
+  // The rate passes are part of the steps.
+  EXPECT_GT(j["rate_pass_seconds"].get<double>(), 0);
+  EXPECT_LT(j["rate_pass_seconds"].get<double>(), j["step_seconds"].get<double>());
   // The steps' own time: some, and less than the whole run's.
   EXPECT_GT(j["step_seconds"].get<double>(), 0);
   EXPECT_LT(j["step_seconds"].get<double>(), j["wall_seconds"].get<double>());

@@ -68,6 +68,9 @@ std::string summary_json(const CaseConfig& c, const RunSummary& s) {
   j["threads"] = s.threads;
   j["ranks"] = s.ranks;
   j["rate_exchange_seconds"] = json_number(s.exchange_seconds);
+  j["rate_imbalance"] = json_number(s.rate_imbalance);
+  j["rank_split_seconds"] = json_number(s.split_seconds);
+  j["rate_pass_seconds"] = json_number(s.rate_pass_seconds);
   j["step_seconds"] = json_number(s.step_seconds);
   j["step_ns_per_particle"] = json_number(
       s.session_steps > 0 && particles > 0 ? 1e9 * s.step_seconds / (static_cast<double>(s.session_steps) * particles)
@@ -488,9 +491,15 @@ void finish_run(Session<Dim>& r, const std::optional<Instability>& bad, spdlog::
   if (r.writers) r.writers->filtered_sensors();
   s.wall_seconds = r.st.wall_before + r.wall();
   s.exchange_seconds = sim.exchange_seconds();
-  if (s.ranks > 1)
+  s.rate_imbalance = sim.rate_imbalance();
+  s.split_seconds = sim.split_seconds();
+  s.rate_pass_seconds = sim.rate_pass_seconds();
+  if (s.ranks > 1) {
     log.info("rate exchange between {} ranks: {:.3g} s ({:.1f} % of the wall time)", s.ranks, s.exchange_seconds,
              r.wall() > 0 ? 100 * s.exchange_seconds / r.wall() : 0.0);
+    log.info("rate passes: the slowest rank took {:.3f} x the ranks' mean; splitting them {:.3g} s ({})",
+             s.rate_imbalance, s.split_seconds, r.opt.frozen_rank_split ? "the first split kept" : "every pass");
+  }
   if (bad) {
     s.status = "unstable";
     s.reason =
@@ -533,6 +542,7 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
   const auto wall0 = std::chrono::steady_clock::now();
   if (!resuming && root) check_output_folder(opt.out, opt.force, c.file);
   Simulation<Dim> sim(c);
+  sim.freeze_rank_split(opt.frozen_rank_split);
   if (!resuming && root) {
     prepare_output_folder(opt.out, opt.force, c.file);
     fs::create_directories(opt.out / "frames");

@@ -28,6 +28,9 @@ struct RunOptions {
   // Called between steps every `report_every` s of wall time, when set.
   std::function<void(const RunProgress&)> report;
   double report_every = 30;
+  // On several ranks: keep the first split of the rate pass (a measurement
+  // of what rebalancing gains; the same bits; Simulation::freeze_rank_split).
+  bool frozen_rank_split = false;
 };
 
 struct RunSummary {
@@ -44,6 +47,11 @@ struct RunSummary {
   int threads = 1;
   int ranks = 1;                // MPI ranks sharing the rate passes (docs/mpi.md)
   double exchange_seconds = 0;  // wall time this session spent gathering their rates
+  // The rate passes' imbalance (slowest rank's time over the ranks' mean,
+  // summed over the passes; 1 on one rank) and the time spent splitting them.
+  double rate_imbalance = 1;
+  double split_seconds = 0;
+  double rate_pass_seconds = 0;  // the ranks' mean time in their rate-pass blocks
   // Wall time this session spent in its `session_steps` time steps (rate
   // passes, integration, reorder, health checks): no setup, outputs or
   // checkpoints, so the cost per particle-step of the solver alone.

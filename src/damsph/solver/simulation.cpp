@@ -161,11 +161,18 @@ RateLimits Simulation<Dim>::evaluate_rates(bool keep_step_state) {
   ++evaluations_;
   rates_valid_ = true;
   if (ranks_.size > 1) split_rate_pass();
+  pass_start_ = std::chrono::steady_clock::now();
   const RateInputs<Dim> in{eos_, rate_params_, kgc_ ? &*kgc_ : nullptr};
   RateLimits l = std::visit(
       [&](const auto& kernel) { return evaluate_rates_with(kernel, *P_, cells_, viscosity_, diffusion_, in); },
       kernel_);
-  if (ranks_.size > 1) share_rates(l);
+  if (ranks_.size > 1) {
+    share_rates(l);
+  } else {
+    const double pass = std::chrono::duration<double>(std::chrono::steady_clock::now() - pass_start_).count();
+    pass_max_seconds_ += pass;
+    pass_mean_seconds_ += pass;
+  }
   return l;
 }
 
@@ -175,26 +182,32 @@ RateLimits Simulation<Dim>::evaluate_rates(bool keep_step_state) {
 // space, and the split follows the water.
 template <int Dim>
 void Simulation<Dim>::split_rate_pass() {
+  const auto t0 = std::chrono::steady_clock::now();
   const auto& P = *P_;
   const std::size_t n = P.size();
   const std::size_t blocks = (n + rate_block - 1) / rate_block;
-  block_cost_.assign(blocks, 0);
-  for (std::size_t i = 0; i < n; ++i) block_cost_[i / rate_block] += P.is_fluid(i) ? 8 : 1;
-  rank_blocks_ = split_balanced(block_cost_, ranks_.size);
+  if (!frozen_split_ || rank_blocks_.empty() || rank_blocks_.back().hi != blocks) {
+    block_cost_.assign(blocks, 0);
+    for (std::size_t i = 0; i < n; ++i) block_cost_[i / rate_block] += P.is_fluid(i) ? 8 : 1;
+    rank_blocks_ = split_balanced(block_cost_, ranks_.size);
+  }
   block_heat_.assign(blocks, 0);
   const IndexRange mine = rank_blocks_[static_cast<std::size_t>(ranks_.rank)];
   rate_params_.blocks = RateBlocks{mine.lo, mine.hi, block_heat_};
+  split_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // Every rank computed its blocks from the same state: gathering the rates
 // gives each rank the bits one rank computes alone. One all-gather per
 // evaluation (the latency, not the volume, is what costs on a busy node):
 // each rank's part packs its particles' rates field by field, its blocks'
-// heat and its two time-step limits. The minima are exact, and the heat is
-// summed over all blocks in the order the pass sums them.
+// heat, its time in the pass (for the imbalance figure only) and its two
+// time-step limits. The minima are exact, and the heat is summed over all
+// blocks in the order the pass sums them.
 template <int Dim>
 void Simulation<Dim>::share_rates(RateLimits& l) {
   const auto t0 = std::chrono::steady_clock::now();
+  const double pass_seconds = std::chrono::duration<double>(t0 - pass_start_).count();
   auto& P = *P_;
   const std::size_t n = P.size();
   std::vector<std::span<Real>> fields{P.drho};
@@ -210,12 +223,13 @@ void Simulation<Dim>::share_rates(RateLimits& l) {
   std::size_t size = 0;
   for (std::size_t r = 0; r < ranks; ++r) {
     items[r] = {std::min(n, rank_blocks_[r].lo * rate_block), std::min(n, rank_blocks_[r].hi * rate_block)};
-    const std::size_t count = fields.size() * items[r].size() + rank_blocks_[r].size() + 2;
+    const std::size_t count = fields.size() * items[r].size() + rank_blocks_[r].size() + 3;
     parts[r] = {size, size + count};
     size += count;
   }
   exchange_.resize(size);
-  // One rank's part of exchange_: its rates, block heats, then dt_force and dt_cv.
+  // One rank's part of exchange_: its rates, block heats, then its pass
+  // time, dt_force and dt_cv.
   auto each_value = [&](std::size_t r, auto&& f) {
     std::size_t k = parts[r].lo;
     for (auto& field : fields)
@@ -224,9 +238,17 @@ void Simulation<Dim>::share_rates(RateLimits& l) {
   };
   const auto me = static_cast<std::size_t>(ranks_.rank);
   each_value(me, [](Real& packed, Real value) { packed = value; });
+  exchange_[parts[me].hi - 3] = pass_seconds;
   exchange_[parts[me].hi - 2] = l.dt_force;
   exchange_[parts[me].hi - 1] = l.dt_cv;
   ranks_.allgather(exchange_, parts);
+  double slowest = 0, total = 0;
+  for (std::size_t r = 0; r < ranks; ++r) {
+    slowest = std::max(slowest, static_cast<double>(exchange_[parts[r].hi - 3]));
+    total += exchange_[parts[r].hi - 3];
+  }
+  pass_max_seconds_ += slowest;
+  pass_mean_seconds_ += total / static_cast<double>(ranks);
   for (std::size_t r = 0; r < ranks; ++r) {
     if (r != me) each_value(r, [](Real packed, Real& value) { value = packed; });
     if (r != me && !xsph)

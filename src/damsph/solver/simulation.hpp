@@ -2,6 +2,7 @@
 // pipeline. Library code: no globals, no exit(); errors are exceptions.
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -110,6 +111,18 @@ class Simulation {
   // exchanging the rates so far, s.
   const Ranks& ranks() const { return ranks_; }
   double exchange_seconds() const { return exchange_seconds_; }
+  // The rate passes' load imbalance so far: the sum over the passes of the
+  // slowest rank's time in its blocks over the sum of the ranks' mean (1:
+  // balanced, or one rank), and the wall time spent splitting the blocks, s.
+  double rate_imbalance() const { return pass_mean_seconds_ > 0 ? pass_max_seconds_ / pass_mean_seconds_ : 1.0; }
+  // The ranks' mean time in their part of the rate passes so far, s (on one
+  // rank the whole passes): the step's split work, the rest is redundant.
+  double rate_pass_seconds() const { return pass_mean_seconds_; }
+  double split_seconds() const { return split_seconds_; }
+  // Keeps the first pass's split of the blocks while their number stays
+  // (the default splits every pass by the blocks' cost): to measure what
+  // the rebalancing gains. The bits are the same either way.
+  void freeze_rank_split(bool frozen) { frozen_split_ = frozen; }
   // Brings the pressure field up to date with the densities (for output).
   void refresh_pressure();
 
@@ -204,6 +217,10 @@ class Simulation {
   std::vector<Real> block_heat_;
   std::vector<Real> exchange_;  // the all-gather's buffer
   double exchange_seconds_ = 0;
+  double split_seconds_ = 0;
+  double pass_max_seconds_ = 0, pass_mean_seconds_ = 0;
+  std::chrono::steady_clock::time_point pass_start_;
+  bool frozen_split_ = false;
   void split_rate_pass();
   void share_rates(RateLimits& l);
 
