@@ -11,8 +11,11 @@
 # (summary.json step_seconds / steps) and its split: the rate pass (each
 # rank's own blocks, the ranks' mean), the rate exchange (all-gather and
 # waiting) and the rest, which every rank does for the whole store in
-# stage 1 (docs/mpi.md). Then the efficiency T1 / TR scaled by the cores
-# the ranks share (ideal: 1), and what stage 1's model of the compute alone
+# stage 1 (docs/mpi.md); with more than one rank the pass is the ranks'
+# mean and the exchange rank 0's, so the rest can read below zero by the
+# imbalance. Then the efficiency, the one-rank time per fluid particle over
+# this run's time per fluid particle a rank holds, scaled by the cores the ranks share
+# (ideal: 1), and what stage 1's model of the compute alone
 # predicts from the one-rank run (docs/mpi.md, "Weak scaling"). CASES (2d,
 # 3d) picks one.
 set -euo pipefail
@@ -51,24 +54,27 @@ s = json.load(open(sys.argv[1]))
 n = s["fluid_particles"] + s["boundary_particles"]
 k = s["steps"]
 step, rate, ex = s["step_seconds"] / k, s["rate_pass_seconds"] / k, s["rate_exchange_seconds"] / k
-print(sys.argv[2], n, step, rate, ex, step - rate - ex)
+print(sys.argv[2], n, s["fluid_particles"], step, rate, ex, step - rate - ex)
 PY
   done
   python3 - "$rows" "$c" "$cores" <<'PY'
 import sys
 rows = [l.split() for l in open(sys.argv[1])]
 c, cores = sys.argv[2], int(sys.argv[3])
-r1, n1, t1, p1, e1, o1 = (float(v) for v in rows[0])
+r1, n1, f1, t1, p1, e1, o1 = (float(v) for v in rows[0])
 for row in rows:
-    r, n, t, p, e, o = (float(v) for v in row)
+    r, n, f, t, p, e, o = (float(v) for v in row)
     share = max(1.0, r / cores)  # the ranks share the cores: a rank gets 1/share of one
-    eff = t1 * share / t
+    # Per fluid particle a rank holds: the pass's cost is the fluid's (a wall
+    # particle costs about an eighth), and the fluid's share of the particles
+    # grows as the spacing shrinks (3D: 61 % at 1 rank, 76 % at 8).
+    eff = (t1 / (f1 / r1)) * share / (t / (f / r))
     # Stage 1's model of the compute alone: the rest (every rank, the whole
-    # store) grows with the particles, the pass with a rank's share of them.
-    # What the run loses beyond it is the exchange: the transfer, and the
-    # waiting for the slowest rank.
-    model_t = share * (o1 * n / n1 + p1 * (n / r) / (n1 / r1))
-    model = t1 * share / model_t
+    # store) grows with all the particles, the pass with a rank's share of
+    # the fluid. What the run loses beyond it is the exchange: the transfer,
+    # and the waiting for the slowest rank.
+    model_t = share * (o1 * n / n1 + p1 * (f / r) / (f1 / r1))
+    model = (t1 / (f1 / r1)) * share / (model_t / (f / r))
     print(f"{c:<4} {int(r):>5} {int(n):>9} {1e3 * t:>12.2f} {1e3 * p:>9.2f} {1e3 * e:>9.2f} {1e3 * o:>9.2f}"
           f" {eff:>10.3f} {model:>10.3f}")
 PY
