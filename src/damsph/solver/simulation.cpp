@@ -656,13 +656,22 @@ std::optional<Instability> floating_health(const std::vector<FloatingBody<Dim>>&
   return std::nullopt;
 }
 
+// Whether particle i's state is finite and its density within the case's
+// bounds: the scan of every particle every step, so branch-free and inline.
+template <int Dim>
+inline bool healthy(const Particles<Dim>& P, std::size_t i, Real rho_lo, Real rho_hi) {
+  bool finite = std::isfinite(P.rho[i]);
+  for (int d = 0; d < Dim; ++d) finite = finite & std::isfinite(P.x[d][i]) & std::isfinite(P.v[d][i]);
+  return finite & (P.rho[i] >= rho_lo) & (P.rho[i] <= rho_hi);
+}
+
 // Why particle i's state is unhealthy (not finite, or its density outside
 // the case's bounds), or nothing.
 template <int Dim>
 std::optional<std::string> unhealthy(const Particles<Dim>& P, std::size_t i, Real rho_lo, Real rho_hi) {
+  if (healthy(P, i, rho_lo, rho_hi)) return std::nullopt;
   bool finite = std::isfinite(P.rho[i]);
   for (int d = 0; d < Dim; ++d) finite = finite && std::isfinite(P.x[d][i]) && std::isfinite(P.v[d][i]);
-  if (finite && P.rho[i] >= rho_lo && P.rho[i] <= rho_hi) return std::nullopt;
   std::string where = "(";
   for (int d = 0; d < Dim; ++d) where += fmt::format("{}{:.4g}", d ? ", " : "", P.x[d][i]);
   where += ") m";
@@ -695,7 +704,7 @@ std::optional<Instability> Simulation<Dim>::check_health() {
   }
   auto outside = [&](std::size_t i) {
     bool out = false;
-    for (int d = 0; d < Dim; ++d) out = out || P.x[d][i] < domain_.lo[d] || P.x[d][i] > domain_.hi[d];
+    for (int d = 0; d < Dim; ++d) out = out | (P.x[d][i] < domain_.lo[d]) | (P.x[d][i] > domain_.hi[d]);
     return out;
   };
   auto in_solid = [&](std::size_t i) { return solids && P.kind[i] == fluid && solids->contains(P.pos(i), poses); };
@@ -720,7 +729,7 @@ std::optional<Instability> Simulation<Dim>::check_health() {
     std::size_t mine = n;  // (the reduction's private copy starts at the largest value, not n)
     for (std::size_t i = r.lo; i < r.hi; ++i) {
       const bool removable = density_out(i);
-      if (mine == n && !removable && unhealthy(P, i, rho_lo, rho_hi)) mine = i;
+      if (mine == n && !removable && !healthy(P, i, rho_lo, rho_hi)) mine = i;
       any_removed = any_removed || removable || outside(i) || in_solid(i);
     }
     first_bad = std::min(first_bad, mine);
