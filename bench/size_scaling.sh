@@ -10,8 +10,11 @@
 # BINARY defaults to build/damsph. Printed per run: particles, the steps'
 # own cost (summary.json step_ns_per_particle: rate passes, integration,
 # reorder, health checks; no setup or output) and the whole run's wall time
-# per particle-step; per case, the spread max/min of the steps' cost (the
-# goal is flat within 20 %: at most 1.2). CASES (2d, 3d) picks one.
+# per particle-step; the same per fluid particle-step (a wall particle
+# costs about an eighth of a fluid one, and the walls' share of the
+# particles falls as the spacing shrinks: 3D 29 % at 1e5, 13 % at 2e6); per
+# case, the spread max/min of the steps' cost (the goal is flat within 20 %:
+# at most 1.2). CASES (2d, 3d) picks one.
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -28,7 +31,8 @@ trap 'rm -rf "$work"' EXIT
 declare -A file=([2d]=val2d_130k [3d]=dambreak3d)
 declare -A spacings=([2d]="0.0143 0.00452 0.00143" [3d]="0.0102 0.00595 0.00375")
 
-printf '%-4s %9s %10s %16s %16s\n' case dx particles "steps ns/pt-step" "whole ns/pt-step"
+printf '%-4s %9s %10s %7s %16s %16s %18s\n' case dx particles fluid "steps ns/pt-step" "whole ns/pt-step" \
+  "steps ns/fluid-step"
 for c in $cases; do
   rows="$work/$c.rows"
   : >"$rows"
@@ -43,12 +47,17 @@ import json, sys
 s = json.load(open(sys.argv[1]))
 n = s["fluid_particles"] + s["boundary_particles"]
 whole = 1e9 * s["wall_seconds"] / (s["steps"] * n)
-print(f"{sys.argv[2]:<4} {sys.argv[3]:>9} {n:>10} {s['step_ns_per_particle']:>16.1f} {whole:>16.1f}")
+fluid = s["fluid_particles"] / n
+print(f"{sys.argv[2]:<4} {sys.argv[3]:>9} {n:>10} {fluid:>7.3f} {s['step_ns_per_particle']:>16.1f} {whole:>16.1f}"
+      f" {s['step_ns_per_particle'] / fluid:>18.1f}")
 PY
   done
   python3 - "$rows" "$c" <<'PY'
 import sys
-v = [float(l.split()[3]) for l in open(sys.argv[1])]
-print(f"{sys.argv[2]:<4} spread of the steps' cost (max/min): {max(v) / min(v):.3f}")
+rows = [l.split() for l in open(sys.argv[1])]
+v = [float(r[4]) for r in rows]
+f = [float(r[6]) for r in rows]
+print(f"{sys.argv[2]:<4} spread of the steps' cost (max/min): {max(v) / min(v):.3f} a particle,"
+      f" {max(f) / min(f):.3f} a fluid particle")
 PY
 done
