@@ -360,12 +360,16 @@ int failed(int code, const std::string& message, bool same_on_every_rank) {
 
 // Anything not a case or output error is a bug: reported as such, exit 1.
 int main(int argc, char** argv) try {
-  // OpenMP threads spin at every barrier by default: on a loaded machine that
-  // takes the cores the working threads need (2 threads ran 4-6x slower than
-  // with passive waiting). libgomp reads its settings once, at load time, so
-  // unless the user chose a policy, restart once with passive waiting.
+  // libgomp's threads spin for about 3 ms at every barrier by default: on a
+  // loaded machine that takes the cores the working threads need (2 threads
+  // ran 4-6x slower than with passive waiting). Sleeping at once costs the
+  // wake-up at each of a step's waits instead (4 % of a 20 000-particle 2D
+  // step on 2 threads). A spin of 300 (a few microseconds) keeps most of
+  // that and loses nothing measurable on a loaded machine (bench/NOTES.md,
+  // tenth round). libgomp reads its settings once, at load time, so unless
+  // the user chose a policy, restart once with that spin count.
   if (!std::getenv("OMP_WAIT_POLICY") && !std::getenv("GOMP_SPINCOUNT")) {
-    setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+    setenv("GOMP_SPINCOUNT", "300", 1);
     execv("/proc/self/exe", argv);  // returns only on failure: run as is
   }
   // Under mpirun, one of the job's ranks (docs/mpi.md); else one rank.

@@ -23,9 +23,10 @@ old="${1:?usage: bench/compare.sh OLD_BINARY [NEW_BINARY]}"
 new="${2:-$here/../build/damsph}"
 repeats="${REPEATS:-3}"
 cases="${CASES:-val2d_21k val2d_130k dambreak3d}"
-# Both binaries wait passively (spinning threads on a shared machine measure
-# the load, not the code), unless the caller set a policy.
-export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
+# Both binaries wait as damsph does by default (apps/damsph.cpp: a short
+# spin; old builds spun for milliseconds, which measures the machine's load,
+# not the code), unless the caller set a policy.
+[ -n "${OMP_WAIT_POLICY:-}${GOMP_SPINCOUNT:-}" ] || export GOMP_SPINCOUNT=300
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 

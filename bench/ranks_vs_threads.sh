@@ -17,7 +17,8 @@ bin="${1:-$here/../build/damsph}"
 repeats="${REPEATS:-3}"
 cases="${CASES:-val2d_21k val2d_130k dambreak3d}"
 declare -A steps=([val2d_21k]=200 [val2d_130k]=100 [dambreak3d]=20)
-export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
+# damsph's own waiting (apps/damsph.cpp), for every binary, unless the caller chose.
+[ -n "${OMP_WAIT_POLICY:-}${GOMP_SPINCOUNT:-}" ] || export GOMP_SPINCOUNT=300
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 mpi=(mpirun --oversubscribe --bind-to none --mca mpi_yield_when_idle 1)

@@ -22,7 +22,8 @@ bin="${1:-$here/../build/damsph}"
 steps="${STEPS:-20}"
 threads="${THREADS:-2}"
 cases="${CASES:-2d 3d}"
-export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
+# damsph's own waiting (apps/damsph.cpp), for every binary, unless the caller chose.
+[ -n "${OMP_WAIT_POLICY:-}${GOMP_SPINCOUNT:-}" ] || export GOMP_SPINCOUNT=300
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 

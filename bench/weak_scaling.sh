@@ -26,7 +26,8 @@ steps="${STEPS:-20}"
 ranks_list="${RANKS:-1 2 4 8}"
 cases="${CASES:-2d 3d}"
 cores="$(nproc)"
-export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-PASSIVE}"
+# damsph's own waiting (apps/damsph.cpp), for every binary, unless the caller chose.
+[ -n "${OMP_WAIT_POLICY:-}${GOMP_SPINCOUNT:-}" ] || export GOMP_SPINCOUNT=300
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 mpi=(mpirun --oversubscribe --bind-to none --mca mpi_yield_when_idle 1)
