@@ -14,24 +14,8 @@ import vtk
 exe, src, mpiexec = sys.argv[1], sys.argv[2], sys.argv[3]
 sys.path.insert(0, os.path.join(src, "tools"))
 import damsph_frames as dfr  # noqa: E402
-from checks import check, finish  # noqa: E402
+from checks import check, column_case, finish  # noqa: E402
 
-CASE = """[case]
-name = "pvtu"
-dimension = {dim}
-[tank]
-min = {lo}
-max = {hi}
-[[fluid]]
-min = {lo}
-max = {fhi}
-[particles]
-dx = {dx}
-[time]
-end = 0.02
-[output]
-frame_interval = 0.01
-"""
 MPI = [mpiexec, "--oversubscribe", "--allow-run-as-root", "--bind-to", "none"]
 
 for dim, lo, hi, fhi, dx, ranks in [(2, [0.0, 0.0], [0.4, 0.2], [0.1, 0.1], 0.01, 3),
@@ -39,7 +23,7 @@ for dim, lo, hi, fhi, dx, ranks in [(2, [0.0, 0.0], [0.4, 0.2], [0.1, 0.1], 0.01
     with tempfile.TemporaryDirectory() as d:
         case = os.path.join(d, "c.toml")
         with open(case, "w") as f:
-            f.write(CASE.format(dim=dim, lo=lo, hi=hi, fhi=fhi, dx=dx))
+            f.write(column_case("pvtu", dim, lo, hi, fhi, dx, 0.02))
         plain, par = os.path.join(d, "plain"), os.path.join(d, "par")
         subprocess.run([exe, "run", case, "--out", plain, "--quiet", "--threads", "1"], check=True)
         subprocess.run(MPI + ["-np", str(ranks), exe, "run", case, "--out", par, "--quiet", "--threads", "1"],

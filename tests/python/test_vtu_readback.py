@@ -14,24 +14,8 @@ import numpy as np
 exe, src = sys.argv[1], sys.argv[2]
 sys.path.insert(0, os.path.join(src, "tools"))
 import damsph_frames as dfr  # noqa: E402
-from checks import check, finish  # noqa: E402
+from checks import check, column_case, finish  # noqa: E402
 
-CASE_2D = """[case]
-name = "readback"
-dimension = {dim}
-[tank]
-min = {lo}
-max = {hi}
-[[fluid]]
-min = {lo}
-max = {fhi}
-[particles]
-dx = {dx}
-[time]
-end = 0.03
-[output]
-frame_interval = 0.01
-"""
 
 
 for dim, lo, hi, fhi, dx in [(2, [0.0, 0.0], [0.4, 0.2], [0.1, 0.1], 0.01),
@@ -39,7 +23,7 @@ for dim, lo, hi, fhi, dx in [(2, [0.0, 0.0], [0.4, 0.2], [0.1, 0.1], 0.01),
     with tempfile.TemporaryDirectory() as d:
         case = os.path.join(d, "c.toml")
         with open(case, "w") as f:
-            f.write(CASE_2D.format(dim=dim, lo=lo, hi=hi, fhi=fhi, dx=dx))
+            f.write(column_case("readback", dim, lo, hi, fhi, dx, 0.03))
         out = os.path.join(d, "out")
         subprocess.run([exe, "run", case, "--out", out, "--quiet"], check=True)
         summary = json.load(open(os.path.join(out, "summary.json")))
