@@ -175,6 +175,28 @@ TEST(CaseFile, FreeSlipNeedsMdbcAndAMirroredViscosity) {
   EXPECT_EQ(test::case_from_text(resolved_case_toml(c)).boundary.slip, WallSlip::FreeSlip);
 }
 
+TEST(CaseFile, TensileCorrectionIsReadCheckedAndWrittenBack) {
+  const std::string k = std::string(kGood) + "\n[physics]\n";  // line 18 on
+  expect_error(k + "tensile_correction = { model = \"monahan\" }\n",
+               {18, "physics.tensile_correction.model", "monaghan"});
+  expect_error(k + "tensile_correction = { model = \"monaghan\", epsilon = -0.1 }\n",
+               {18, "physics.tensile_correction.epsilon", "0"});
+  expect_error(k + "tensile_correction = { model = \"monaghan\", exponent = 0 }\n",
+               {18, "physics.tensile_correction.exponent", "1"});
+  expect_error(k + "tensile_correction = { model = \"monaghan\", eps = 0.2 }\n",
+               {18, "physics.tensile_correction.eps", ""});
+  EXPECT_EQ(test::case_from_text(kGood).physics.tensile_correction.model, TensileKind::None);
+  const auto c = test::case_from_text(k + "tensile_correction = { model = \"monaghan\", epsilon_positive = 0.01 }\n");
+  const auto& t = c.physics.tensile_correction;
+  EXPECT_EQ(t.model, TensileKind::Monaghan);
+  EXPECT_EQ(t.epsilon, 0.2);
+  EXPECT_EQ(t.epsilon_positive, 0.01);
+  EXPECT_EQ(t.exponent, 4);
+  const auto back = test::case_from_text(resolved_case_toml(c)).physics.tensile_correction;
+  EXPECT_EQ(back.model, TensileKind::Monaghan);
+  EXPECT_EQ(back.epsilon_positive, 0.01);
+}
+
 // TOML allows nan and inf; no number of a case may be either (one check over
 // the whole file, wherever the number sits).
 TEST(CaseFile, EveryNumberMustBeFinite) {

@@ -25,7 +25,6 @@ std::pair<double, double> integrate(Integrator integ, double x0, double v0, doub
     P.acc[0][0] = 0;
     P.acc[1][0] = force(P.x[1][0], P.v[1][0]);
     P.drho[0] = 0;
-    P.xsph[0][0] = P.xsph[1][0] = 0;
   };
   const double e0 = 0.5 * v0 * v0 + 0.5 * omega * omega * x0 * x0;
   double dev = 0;

@@ -16,6 +16,10 @@
 //    approach along the normal feels the mirrored one (twice the no-slip
 //    term of a head-on pair), and the pressure part is the no-slip one; the
 //    third law holds with free slip as well.
+//  - Monaghan's tensile correction: the third law holds with it; a pair of
+//    fluid particles brought to 0.7 dx under tension attracts without it
+//    (the tensile instability) and repels with it; a regular lattice under
+//    the same tension feels no more than without it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -124,6 +128,69 @@ TEST(ThirdLawFreeSlip, WallReactionsBalanceTheFluidRates2D) {
 TEST(ThirdLawRiemann, WallReactionsBalanceTheFluidRates2D) {
   expect_third_law<2>(
       test::case_from_text(test::still_water_2d_case(), {"boundary.model=mdbc", "physics.viscosity.model=riemann"}));
+}
+
+TEST(ThirdLawTensile, WallReactionsBalanceTheFluidRates2D) {
+  // epsilon_positive too, so that every fluid pair of the settling tank carries the term.
+  expect_third_law<2>(test::case_from_text(test::still_water_2d_case(),
+                                           {"boundary.model=mdbc", "physics.tensile_correction.model=monaghan",
+                                            "physics.tensile_correction.epsilon_positive=0.01"}));
+}
+
+// Still water under a uniform tension (rho = 0.998 rho0, at rest, no
+// gravity), one interior particle moved `shift` dx towards its neighbour in
+// +x. Returns the rate at which the two close in, (a_a - a_b) . e_x (> 0:
+// they attract), and the largest |acc| of the fluid otherwise (sanity of
+// the regular lattice).
+struct TensionPair {
+  Real closing = 0;
+  Real lattice_acc = 0;
+};
+
+TensionPair tension_pair(bool tensile, Real shift) {
+  std::vector<std::string> sets = {"physics.gravity=0", "physics.c0=20", "physics.xsph=0", "physics.viscosity.alpha=0"};
+  if (tensile) sets.push_back("physics.tensile_correction.model=monaghan");
+  Simulation<2> sim(test::case_from_text(test::still_water_2d_case(), sets));
+  auto& P = sim.particles();
+  const Real dx = 0.01;
+  std::size_t a = P.size(), b = P.size();
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (!P.is_fluid(i)) continue;
+    P.rho[i] = 0.998 * 1000;
+    for (int d = 0; d < 2; ++d) P.v[d][i] = 0;
+    if (std::abs(P.x[0][i] - 0.255) < 0.1 * dx && std::abs(P.x[1][i] - 0.105) < 0.1 * dx) a = i;
+    if (std::abs(P.x[0][i] - 0.265) < 0.1 * dx && std::abs(P.x[1][i] - 0.105) < 0.1 * dx) b = i;
+  }
+  EXPECT_LT(a, P.size());
+  EXPECT_LT(b, P.size());
+  const std::uint32_t ida = P.id[a], idb = P.id[b];
+  P.x[0][a] += shift * dx;
+  sim.evaluate_rates();
+  TensionPair r;
+  Real aa = 0, ab = 0;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (P.id[i] == ida) aa = P.acc[0][i];
+    if (P.id[i] == idb) ab = P.acc[0][i];
+    // Away from the pair, the walls and the free surface: the regular lattice.
+    const bool inside = P.x[0][i] > 0.05 && P.x[0][i] < 0.2 && P.x[1][i] > 0.05 && P.x[1][i] < 0.15;
+    if (P.is_fluid(i) && inside) r.lattice_acc = std::max(r.lattice_acc, std::hypot(P.acc[0][i], P.acc[1][i]));
+  }
+  r.closing = aa - ab;  // a on the left
+  return r;
+}
+
+TEST(TensileCorrection, KeepsAClosePairUnderTensionApart) {
+  const TensionPair plain = tension_pair(false, 0.3);
+  const TensionPair corrected = tension_pair(true, 0.3);
+  // Without the correction the pair at 0.7 dx pulls itself closer: the
+  // tensile instability, at the order of |P| / (rho dx) (0.998 rho0, c0 20:
+  // P = -399 Pa, 40 m/s^2).
+  EXPECT_GT(plain.closing, 10);
+  // With it the two are pushed apart.
+  EXPECT_LT(corrected.closing, -10);
+  // The regular lattice stays in balance either way (round-off of the sums).
+  EXPECT_LT(plain.lattice_acc, 1e-6);
+  EXPECT_LT(corrected.lattice_acc, 1e-6);
 }
 
 // A pair (a, b) 2D, b at distance r along +x of a, a moving at u towards b

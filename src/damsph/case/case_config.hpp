@@ -109,6 +109,17 @@ struct ShiftingConfig {
   bool correct_fields = false;  // Taylor-correct rho and v by grad f . dr
 };
 
+// Monaghan's tensile correction (physics/tensile.hpp).
+enum class TensileKind { None, Monaghan };
+const char* name_of(TensileKind);
+
+struct TensileConfig {
+  TensileKind model = TensileKind::None;
+  Real epsilon = 0.2;           // for P < 0, -
+  Real epsilon_positive = 0.0;  // for P > 0, -
+  int exponent = 4;             // n in (W_ab / W(dx))^n
+};
+
 enum class FilterModel { None, Shepard, Mls };
 const char* name_of(FilterModel);
 
@@ -129,6 +140,7 @@ struct PhysicsConfig {
   DiffusionConfig density_diffusion;
   FilterConfig density_filter;
   ShiftingConfig shifting;
+  TensileConfig tensile_correction;
   bool kernel_correction = false;  // Bonet & Lok kernel-gradient correction
 };
 

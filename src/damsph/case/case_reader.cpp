@@ -70,6 +70,14 @@ const char* name_of(BoundaryKind v) {
 }
 const char* name_of(WallLayout v) { return v == WallLayout::Staggered ? "staggered" : "cartesian"; }
 const char* name_of(WallSlip v) { return v == WallSlip::NoSlip ? "no_slip" : "free_slip"; }
+const char* name_of(TensileKind v) {
+  switch (v) {
+    case TensileKind::None: return "none";
+    case TensileKind::Monaghan: return "monaghan";
+  }
+  return "?";
+}
+
 const char* name_of(ShiftingKind v) {
   switch (v) {
     case ShiftingKind::None: return "none";
@@ -955,6 +963,14 @@ void read_shifting(Section& ss, ShiftingConfig& sh) {
   ss.finish();
 }
 
+void read_tensile(Section& ts, TensileConfig& t) {
+  t.model = ts.choice<TensileKind>("model", TensileKind::None, choices({TensileKind::None, TensileKind::Monaghan}));
+  t.epsilon = ts.real("epsilon", 0.2, 0, 10);
+  t.epsilon_positive = ts.real("epsilon_positive", 0.0, 0, 10);
+  t.exponent = static_cast<int>(ts.integer("exponent", 4, 1, 16));
+  ts.finish();
+}
+
 // [physics]; c0 defaults to 10 sqrt(g h_swl) when neither c0 nor c0_coefficient is given.
 void read_physics(Section& top, CaseConfig& c) {
   auto& ph = c.physics;
@@ -991,6 +1007,7 @@ void read_physics(Section& top, CaseConfig& c) {
                                                     choices({ShiftingKind::None, ShiftingKind::Fickian}));
     else if (auto ss = table("shifting"))
       read_shifting(*ss, ph.shifting);
+    if (auto ts = table("tensile_correction")) read_tensile(*ts, ph.tensile_correction);
     phs->finish();
   }
   if (ph.c0 == 0 && ph.c0_coefficient == 0) ph.c0_coefficient = 10;
@@ -1393,14 +1410,17 @@ std::string resolved_case_toml(const CaseConfig& c) {
       "density_filter = {{ model = \"{}\", every = {} }}\n"
       "kernel_correction = {}\n"
       "shifting = {{ model = \"{}\", scaling = \"{}\", coefficient = {}, anticlump = {}, exponent = {}, "
-      "surface_ratio = {}, splash_ratio = {}, max_shift = {}, correct_fields = {} }}\n\n",
+      "surface_ratio = {}, splash_ratio = {}, max_shift = {}, correct_fields = {} }}\n"
+      "tensile_correction = {{ model = \"{}\", epsilon = {}, epsilon_positive = {}, exponent = {} }}\n\n",
       c.physics.rho0, c.physics.gravity, c.physics.gamma, c.physics.c0, c.physics.xsph_epsilon,
       name_of(c.physics.kernel), name_of(v.model), v.alpha, v.nu0, v.cs, v.ci, v.eta,
       name_of(c.physics.density_diffusion.model), c.physics.density_diffusion.delta,
       name_of(c.physics.density_filter.model), c.physics.density_filter.every, c.physics.kernel_correction,
       name_of(c.physics.shifting.model), name_of(c.physics.shifting.scaling), c.physics.shifting.coefficient,
       c.physics.shifting.anticlump, c.physics.shifting.exponent, c.physics.shifting.surface_ratio,
-      c.physics.shifting.splash_ratio, c.physics.shifting.max_shift, c.physics.shifting.correct_fields);
+      c.physics.shifting.splash_ratio, c.physics.shifting.max_shift, c.physics.shifting.correct_fields,
+      name_of(c.physics.tensile_correction.model), c.physics.tensile_correction.epsilon,
+      c.physics.tensile_correction.epsilon_positive, c.physics.tensile_correction.exponent);
   s += fmt::format("[time]\nend = {}  # s\ncfl = {}\nintegrator = \"{}\"\nverlet_euler_every = {}\nmax_steps = {}\n\n",
                    c.time.end, c.time.cfl, name_of(c.time.integrator), c.time.verlet_euler_every, c.time.max_steps);
   s += fmt::format("[output]\nframe_interval = {}  # s\nseries_interval = {}  # s\nframes = {}\n",

@@ -193,7 +193,6 @@ Particles<Dim>::Particles() {
   registry.add_u8("body", "", "0 fluid, 1 tank, 2 + k obstacle k", true, &body);
   registry.add_real("acceleration", "m/s^2", "dv/dt from the last force evaluation", false, R::Transient, comps(acc));
   registry.add_real("drho_dt", "kg/m^3/s", "continuity rate", false, R::Transient, {&drho});
-  registry.add_real("xsph", "m/s", "XSPH velocity correction", false, R::Transient, comps(xsph));
   registry.add_real("velocity_n", "m/s", "velocity at step start", false, R::StepState, comps(v_n));
   registry.add_real("density_n", "kg/m^3", "density at step start", false, R::StepState, {&rho_n});
 }
@@ -205,6 +204,16 @@ void Particles<Dim>::enable_step_positions() {
   std::vector<std::vector<Real>*> c;
   for (auto& a : x_n) c.push_back(&a);
   registry.add_real("position_n", "m", "position at step start", false, FieldRole::StepState, c);
+  registry.resize(size());
+}
+
+template <int Dim>
+void Particles<Dim>::enable_xsph() {
+  if (xsph_) return;
+  xsph_ = true;
+  std::vector<std::vector<Real>*> c;
+  for (auto& a : xsph) c.push_back(&a);
+  registry.add_real("xsph", "m/s", "XSPH velocity correction", false, FieldRole::Transient, c);
   registry.resize(size());
 }
 

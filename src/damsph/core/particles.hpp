@@ -132,8 +132,13 @@ struct Particles {
 
   // Rates from the physics.
   VecArray acc;   // dv/dt, m/s^2
-  VecArray xsph;  // XSPH velocity correction, m/s
+  VecArray xsph;  // XSPH velocity correction, m/s; empty unless enable_xsph() registered it
   Array drho;     // drho/dt, kg/m^3/s
+  void enable_xsph();
+  bool has_xsph() const { return xsph_; }
+  // The velocity particle i drifts with along d: v, plus XSPH's correction
+  // where that is on (without it no array of zeros is kept or added).
+  Real drift(int d, std::size_t i) const { return xsph_ ? v[d][i] + xsph[d][i] : v[d][i]; }
 
   // Pressure from the equation of state: refreshed by every force evaluation
   // (Simulation::refresh_pressure() brings it up to date for output).
@@ -177,6 +182,7 @@ struct Particles {
 
  private:
   bool history_ = false;
+  bool xsph_ = false;
   bool step_positions_ = false;
   bool ghosts_ = false;
   bool motion_ = false;

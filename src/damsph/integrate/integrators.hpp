@@ -93,7 +93,7 @@ class PredictorCorrector {
       const Real rho = P.rho_n[i] + dt * P.drho[i];
       if (!detail::store_density(P, i, rho, rho_floor_)) return;
       for (int d = 0; d < Dim; ++d) {
-        P.x[d][i] = P.x_n[d][i] + dt * (P.v[d][i] + P.xsph[d][i]);
+        P.x[d][i] = P.x_n[d][i] + dt * P.drift(d, i);
         P.v[d][i] = P.v_n[d][i] + dt * P.acc[d][i];
       }
     });
@@ -119,7 +119,7 @@ class Symplectic {
       if (!detail::store_density(P, i, rho, rho_floor_)) return;
       for (int d = 0; d < Dim; ++d) {
         P.v_n[d][i] = P.v[d][i];
-        P.x[d][i] += h * (P.v[d][i] + P.xsph[d][i]);
+        P.x[d][i] += h * P.drift(d, i);
         P.v[d][i] += h * P.acc[d][i];
       }
     });
@@ -129,9 +129,8 @@ class Symplectic {
       const Real rho = P.rho_n[i] * (2 + e) / (2 - e);
       if (!detail::store_density(P, i, rho, rho_floor_)) return;
       for (int d = 0; d < Dim; ++d) {
-        const Real xs = P.xsph[d][i];
         P.v[d][i] = P.v_n[d][i] + dt * P.acc[d][i];
-        P.x[d][i] += h * (P.v[d][i] + xs);
+        P.x[d][i] += h * P.drift(d, i);
       }
     });
   }
@@ -162,7 +161,7 @@ class Verlet {
       for (int d = 0; d < Dim; ++d) {
         const Real v_n = P.v[d][i];
         const Real base_v = euler ? v_n : P.v_n[d][i];
-        P.x[d][i] += dt * (v_n + P.xsph[d][i]) + 0.5 * dt * dt * P.acc[d][i];
+        P.x[d][i] += dt * P.drift(d, i) + 0.5 * dt * dt * P.acc[d][i];
         P.v[d][i] = base_v + k * P.acc[d][i];
         P.v_n[d][i] = v_n;
       }
@@ -203,7 +202,7 @@ class Beeman {
       for (int d = 0; d < Dim; ++d) {
         const Real fn = P.acc[d][i], fp = P.acc_prev[d][i];
         P.v_n[d][i] = P.v[d][i];
-        P.x[d][i] += dt * (P.v[d][i] + P.xsph[d][i]) + dt * dt / 6 * (4 * fn - fp);
+        P.x[d][i] += dt * P.drift(d, i) + dt * dt / 6 * (4 * fn - fp);
         P.v[d][i] += 0.5 * dt * (3 * fn - fp);
       }
     });

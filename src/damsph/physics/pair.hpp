@@ -12,6 +12,7 @@
 #include "damsph/core/types.hpp"
 #include "damsph/physics/eos.hpp"
 #include "damsph/physics/kernel_correction.hpp"
+#include "damsph/physics/tensile.hpp"
 
 namespace damsph {
 
@@ -33,12 +34,13 @@ struct PairContext {
 };
 
 // What a fluid particle a brings to each of its pairs: index, velocity,
-// density, P_a / rho_a^2 and sound speed.
+// density, P_a / rho_a^2, sound speed and its tensile-correction R_a (0 when off).
 template <int Dim>
 struct FluidSide {
   std::size_t i;
   Vec<Dim> v;
   Real rho, p_rho2, c;
+  Real tensile = 0;
 };
 
 // The sums a fluid particle gathers over its neighbours.
@@ -51,8 +53,9 @@ struct FluidSums {
   Real visc_max = 0;
 };
 
-// The evaluation's pair tools: kernel, viscosity, EOS, h and the kernel
-// correction (null without it).
+// The evaluation's pair tools: kernel, viscosity, EOS, h, the kernel
+// correction and the fluid pairs' tensile correction (each null without
+// it; inv_w_dx = 1 / W(dx) for the latter).
 template <int Dim, class Kernel, class Viscosity>
 struct PairTools {
   const Kernel& kernel;
@@ -60,6 +63,16 @@ struct PairTools {
   const TaitEos& eos;
   Real h;
   const KernelCorrection<Dim>* kgc;
+  const TensileCorrection* tensile;
+  Real inv_w_dx;
+
+  // P_b / rho_b^2 as a fluid pair's momentum term takes it: with the
+  // tensile correction's (R_a + R_b) (W_ab / W(dx))^n when that is on (r_a: R_a).
+  DAMSPH_INLINE Real pressure_b(Real pb_rho2, Real r_a, Real r) const {
+    return tensile ? pb_rho2 + tensile->term(r_a, pb_rho2, kernel.W(r), inv_w_dx) : pb_rho2;
+  }
+  // R_a of a fluid particle (0 without the correction).
+  Real tensile_r(Real pa_rho2) const { return tensile ? tensile->r(pa_rho2) : 0; }
 };
 
 // The pair evaluator shared by compute_rates() and boundary_forces(), so the

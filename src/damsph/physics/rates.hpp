@@ -9,6 +9,7 @@
 //   continuity  drho_a/dt = sum_b m_b v_ab . grad_a W_ab
 //   momentum    dv_a/dt   = -sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2) grad_a W_ab + visc + g
 //   XSPH        dx_a/dt   = v_a + eps sum_b (m_b / rhobar_ab) v_ba W_ab   (fluid b only)
+//   optionally Monaghan's tensile correction in the momentum term (fluid b only, tensile.hpp)
 //   plus the viscosity term and the density-diffusion term (fluid b only).
 // A fluid-wall pair is the wall model's term (boundary/walls.hpp): the
 // continuity, pressure and viscosity terms for dynamic boundaries and mDBC,
@@ -26,6 +27,7 @@
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "damsph/core/particles.hpp"
@@ -36,6 +38,7 @@
 #include "damsph/physics/eos.hpp"
 #include "damsph/physics/kernel_correction.hpp"
 #include "damsph/physics/pair.hpp"
+#include "damsph/physics/tensile.hpp"
 
 namespace damsph {
 
@@ -59,7 +62,8 @@ struct RateBlocks {
 struct RateParams {
   Real gravity = 9.81;  // m/s^2 along -z
   Real xsph_eps = 0.5;
-  Real h = 0;  // m
+  Real h = 0;                 // m
+  TensileCorrection tensile;  // fluid-fluid pairs (off unless the case asks)
   WallModel walls;
   RateBlocks blocks;
 };
@@ -121,7 +125,13 @@ struct RatePass {
         kind(P_.kind),
         m(P_.mass),
         h(prm_.h),
-        tools{kernel_, visc_, eos_, prm_.h, kgc_},
+        tools{kernel_,
+              visc_,
+              eos_,
+              prm_.h,
+              kgc_,
+              prm_.tensile.active() ? &prm_.tensile : nullptr,
+              prm_.tensile.active() ? 1 / kernel_.W(prm_.tensile.dx) : 0},
         simd(simd_target()) {}
 
   // A wall particle: continuity from its fluid neighbours only (the search
@@ -140,7 +150,9 @@ struct RatePass {
           [](std::size_t, const Vec<Dim>&, Real) {});
     }
     P.drho[i] = drho;
-    for (int d = 0; d < Dim; ++d) P.acc[d][i] = P.xsph[d][i] = 0;
+    for (int d = 0; d < Dim; ++d) P.acc[d][i] = 0;
+    if (P.has_xsph())
+      for (int d = 0; d < Dim; ++d) P.xsph[d][i] = 0;
   }
 
   // The fluid-fluid pairs of one batch: every per-pair quantity over the
@@ -172,6 +184,14 @@ struct RatePass {
     }
     eos.sound_speeds(rho_b, c_b, np);
     if constexpr (HasBatchAux<Diffusion>) diffusion.batch_aux(B.dx[Dim - 1], aux, np);
+    // The tensile correction's share of each pair's pressure factor (when on).
+    const bool tensile = tools.tensile != nullptr;
+    alignas(64) Real tens[Batch::cap];
+    if (tensile)
+      for (std::uint32_t k = 0; k < np; ++k) {
+        const Real inv = 1 / rho_b[k];
+        tens[k] = tools.tensile->term(a.tensile, p_b[k] * inv * inv, kernel.W(std::sqrt(B.r2[k])), tools.inv_w_dx);
+      }
     alignas(64) Real cont[Batch::cap];
     alignas(64) Real diff[Batch::cap];
     alignas(64) Real de[Batch::cap];
@@ -193,7 +213,8 @@ struct RatePass {
           diff[k] = diffusion.drho(c, aux[k]);
         else
           diff[k] = diffusion.drho(c);
-        const Vec<Dim> dak = momentum_pair(c, a.p_rho2, p_b[k] * c.inv_rho_b * c.inv_rho_b, visc);
+        const Real pb = p_b[k] * c.inv_rho_b * c.inv_rho_b;
+        const Vec<Dim> dak = momentum_pair(c, a.p_rho2, tensile ? pb + tens[k] : pb, visc);
         for (int d = 0; d < Dim; ++d) da[d][k] = dak[d];
         de[k] = 0.5 * dot(dak, c.vab);
         mu[k] = std::abs(c.mu);
@@ -252,7 +273,7 @@ struct RatePass {
     const Real rho_a = P.rho[i];
     const Real pa = P.p[i] / (rho_a * rho_a);
     FluidSums<Dim> s;
-    const FluidSide<Dim> side{i, va, rho_a, pa, c_a};
+    const FluidSide<Dim> side{i, va, rho_a, pa, c_a, tools.tensile_r(pa)};
     FluidBatch<Dim> B;
     auto on_block = [&](std::uint32_t b0, const NearBatch<Dim>& blk) DAMSPH_INLINE {
       if (B.n > FluidBatch<Dim>::full) fluid_batch(side, B, s);
@@ -291,14 +312,15 @@ struct RatePass {
     const Real pa = P.p[i] / (rho_a * rho_a);
     const bool use_xsph = prm.xsph_eps > 0;
     FluidSums<Dim> s;
-    const FluidSide<Dim> side{i, va, rho_a, pa, c_a};
+    const FluidSide<Dim> side{i, va, rho_a, pa, c_a, tools.tensile_r(pa)};
     auto fluid_pair = [&](std::size_t j, const Vec<Dim>& dx, Real r2) DAMSPH_INLINE {
       const Real r = std::sqrt(r2);
       PairContext<Dim> c = pair_geometry<UseKgc>(P, i, j, va, dx, r2, r, kernel, kgc);
       s.drho += m * dot(c.vab, c.grad);
       pair_state(c, P, rho_a, c_a, eos, h);
       if constexpr (Diffusion::active) s.drho += diffusion.drho(c);
-      const Vec<Dim> da = momentum_pair(c, pa, P.p[j] * c.inv_rho_b * c.inv_rho_b, visc);
+      const Real pb = tools.pressure_b(P.p[j] * c.inv_rho_b * c.inv_rho_b, side.tensile, r);
+      const Vec<Dim> da = momentum_pair(c, pa, pb, visc);
       s.acc += da;
       s.de -= 0.5 * dot(da, c.vab);
       s.visc_max = std::max(s.visc_max, std::abs(c.mu));
@@ -363,10 +385,9 @@ struct RatePass {
       const FluidSums<Dim> s = fluid(i, c_a);
       P.drho[i] = s.drho;
       heat += m * s.de;
-      for (int d = 0; d < Dim; ++d) {
-        P.acc[d][i] = s.acc[d];
-        P.xsph[d][i] = prm.xsph_eps * s.xs[d];
-      }
+      for (int d = 0; d < Dim; ++d) P.acc[d][i] = s.acc[d];
+      if (P.has_xsph())
+        for (int d = 0; d < Dim; ++d) P.xsph[d][i] = prm.xsph_eps * s.xs[d];
       const Real f = norm(s.acc);
       if (f > 0) dtf = std::min(dtf, std::sqrt(h / f));
       dtcv = std::min(dtcv, h / (c_a + s.visc_max));
@@ -381,6 +402,8 @@ RateLimits compute_rates(Particles<Dim>& P, const Neighbors& nb, const Kernel& k
                          const Diffusion& diffusion, const TaitEos& eos, const RateParams& prm,
                          const KernelCorrection<Dim>* kgc = nullptr) {
   require_kinds(nb);
+  if (prm.xsph_eps > 0 && !P.has_xsph())
+    throw std::logic_error("compute_rates: XSPH on, but no xsph arrays (enable_xsph)");
   if (kgc)
     return detail::RatePass<true, Dim, Kernel, Viscosity, Diffusion, Neighbors>(P, nb, kernel, visc, diffusion, eos,
                                                                                 prm, kgc)
@@ -405,7 +428,8 @@ std::vector<Vec<Dim>> boundary_forces_impl(Particles<Dim>& P, const Neighbors& n
   std::vector<Vec<Dim>> force(targets.size());
   const PositionsView<Dim> X = P.positions();
   const std::span<const std::uint8_t> kind(P.kind);
-  const PairTools<Dim, Kernel, Viscosity> tools{kernel, visc, eos, kernel.h(), kgc};
+  // The tensile correction acts on fluid-fluid pairs only: none here.
+  const PairTools<Dim, Kernel, Viscosity> tools{kernel, visc, eos, kernel.h(), kgc, nullptr, 0};
 #pragma omp parallel for schedule(static)
   for (std::size_t t = 0; t < targets.size(); ++t) {
     const std::size_t b = targets[t];

@@ -48,6 +48,7 @@ double bytes_per_particle(const CaseConfig& c, double& output) {
   if (c.boundary.model == BoundaryKind::Mdbc) P.enable_ghosts();
   if (c.boundary.model == BoundaryKind::Repulsive) P.enable_wall_normals();
   if (moving) P.enable_motion();
+  if (c.physics.xsph_epsilon > 0) P.enable_xsph();
   if (c.time.integrator == IntegratorKind::Beeman) P.enable_history();
   if (c.time.integrator == IntegratorKind::PredictorCorrector) P.enable_step_positions();
   output = 0;

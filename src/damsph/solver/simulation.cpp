@@ -92,6 +92,7 @@ Simulation<Dim>::Simulation(const CaseConfig& c)
   if (c.dimension != Dim) throw std::logic_error("Simulation dimension does not match the case");
   build_particles<Dim>(cfg_, *P_);
   check_sensors_on_walls<Dim>(cfg_, *P_);
+  if (c.physics.xsph_epsilon > 0) P_->enable_xsph();
   if (std::holds_alternative<Beeman>(integrator_)) P_->enable_history();
   if (std::visit([](const auto& i) { return i.saves_positions; }, integrator_)) P_->enable_step_positions();
   if (c.physics.kernel_correction) kgc_.emplace();
@@ -117,6 +118,8 @@ Simulation<Dim>::Simulation(const CaseConfig& c)
   rate_params_.gravity = c.physics.gravity;
   rate_params_.xsph_eps = c.physics.xsph_epsilon;
   rate_params_.h = c.h;
+  if (const auto& t = c.physics.tensile_correction; t.model == TensileKind::Monaghan)
+    rate_params_.tensile = {t.epsilon, t.epsilon_positive, t.exponent, c.particles.dx};
   rate_params_.walls = WallModel::from_case<Dim>(c);
 }
 
@@ -212,11 +215,9 @@ void Simulation<Dim>::share_rates(RateLimits& l) {
   const std::size_t n = P.size();
   std::vector<std::span<Real>> fields{P.drho};
   for (int d = 0; d < Dim; ++d) fields.emplace_back(P.acc[d]);
-  // Without XSPH the pass writes +0 to every particle's xsph: nothing to
-  // send (2 of 5 values per particle in 2D); the other ranks' rows are set
-  // to the same +0 below.
-  const bool xsph = rate_params_.xsph_eps > 0;
-  if (xsph)
+  // Without XSPH there are no xsph arrays: nothing to send (2 of 5 values
+  // per particle in 2D).
+  if (P.has_xsph())
     for (int d = 0; d < Dim; ++d) fields.emplace_back(P.xsph[d]);
   const std::size_t ranks = rank_blocks_.size();
   std::vector<IndexRange> items(ranks), parts(ranks);
@@ -251,8 +252,6 @@ void Simulation<Dim>::share_rates(RateLimits& l) {
   pass_mean_seconds_ += total / static_cast<double>(ranks);
   for (std::size_t r = 0; r < ranks; ++r) {
     if (r != me) each_value(r, [](Real packed, Real& value) { value = packed; });
-    if (r != me && !xsph)
-      for (int d = 0; d < Dim; ++d) std::fill(P.xsph[d].begin() + items[r].lo, P.xsph[d].begin() + items[r].hi, 0);
     l.dt_force = std::min(l.dt_force, exchange_[parts[r].hi - 2]);
     l.dt_cv = std::min(l.dt_cv, exchange_[parts[r].hi - 1]);
   }
