@@ -176,13 +176,29 @@ void FieldRegistry::resize(std::size_t n) {
   for (std::ptrdiff_t k = 0; k < count; ++k) jobs[static_cast<std::size_t>(k)]();
 }
 
+namespace {
+// One pointer per component of a vector field, as the registry takes them.
+template <std::size_t N>
+std::vector<std::vector<Real>*> comps(std::array<std::vector<Real>, N>& a) {
+  std::vector<std::vector<Real>*> r;
+  for (auto& c : a) r.push_back(&c);
+  return r;
+}
+
+// Registers an optional vector field the first time it is asked for (`on`
+// records that) and sizes it to the store's n particles.
+template <std::size_t N>
+void add_optional(FieldRegistry& reg, bool& on, std::array<std::vector<Real>, N>& a, const char* name, const char* unit,
+                  const char* desc, FieldRole role, std::size_t n) {
+  if (on) return;
+  on = true;
+  reg.add_real(name, unit, desc, false, role, comps(a));
+  reg.resize(n);
+}
+}  // namespace
+
 template <int Dim>
 Particles<Dim>::Particles() {
-  auto comps = [](VecArray& a) {
-    std::vector<std::vector<Real>*> r;
-    for (auto& c : a) r.push_back(&c);
-    return r;
-  };
   using R = FieldRole;
   registry.add_real("position", "m", "particle position", false, R::State, comps(x));
   registry.add_real("velocity", "m/s", "particle velocity", true, R::State, comps(v));
@@ -199,33 +215,19 @@ Particles<Dim>::Particles() {
 
 template <int Dim>
 void Particles<Dim>::enable_step_positions() {
-  if (step_positions_) return;
-  step_positions_ = true;
-  std::vector<std::vector<Real>*> c;
-  for (auto& a : x_n) c.push_back(&a);
-  registry.add_real("position_n", "m", "position at step start", false, FieldRole::StepState, c);
-  registry.resize(size());
+  add_optional(registry, step_positions_, x_n, "position_n", "m", "position at step start", FieldRole::StepState,
+               size());
 }
 
 template <int Dim>
 void Particles<Dim>::enable_xsph() {
-  if (xsph_) return;
-  xsph_ = true;
-  std::vector<std::vector<Real>*> c;
-  for (auto& a : xsph) c.push_back(&a);
-  registry.add_real("xsph", "m/s", "XSPH velocity correction", false, FieldRole::Transient, c);
-  registry.resize(size());
+  add_optional(registry, xsph_, xsph, "xsph", "m/s", "XSPH velocity correction", FieldRole::Transient, size());
 }
 
 template <int Dim>
 void Particles<Dim>::enable_history() {
   if (history_) return;
   history_ = true;
-  auto comps = [](VecArray& a) {
-    std::vector<std::vector<Real>*> r;
-    for (auto& c : a) r.push_back(&c);
-    return r;
-  };
   registry.add_real("acceleration_prev", "m/s^2", "dv/dt of the previous step", false, FieldRole::State,
                     comps(acc_prev));
   registry.add_real("acceleration_n", "m/s^2", "dv/dt at step start", false, FieldRole::State, comps(acc_n));
@@ -237,22 +239,16 @@ void Particles<Dim>::enable_history() {
 
 template <int Dim>
 void Particles<Dim>::enable_ghosts() {
-  if (ghosts_) return;
-  ghosts_ = true;
-  std::vector<std::vector<Real>*> c;
-  for (auto& a : ghost) c.push_back(&a);
-  registry.add_real("ghost_offset", "m", "wall particle to its mirror node in the fluid", false, FieldRole::State, c);
-  registry.resize(size());
+  add_optional(registry, ghosts_, ghost, "ghost_offset", "m", "wall particle to its mirror node in the fluid",
+               FieldRole::State, size());
 }
 
 template <int Dim>
 void Particles<Dim>::enable_wall_normals() {
   if (wall_normals_) return;
   wall_normals_ = true;
-  std::vector<std::vector<Real>*> c;
-  for (auto& a : wall_normal) c.push_back(&a);
   registry.add_real("wall_normal", "-", "outward unit normal of a repulsive surface particle", false, FieldRole::State,
-                    c);
+                    comps(wall_normal));
   registry.add_real("wall_spacing", "m", "tangential spacing of a repulsive surface particle", false, FieldRole::State,
                     {&wall_spacing});
   registry.add_real("wall_weight", "-", "partition weight of a repulsive surface particle", false, FieldRole::State,
@@ -263,24 +259,16 @@ void Particles<Dim>::enable_wall_normals() {
 
 template <int Dim>
 void Particles<Dim>::enable_normal_ref() {
-  if (!motion_ || !wall_normals_ || normal_ref_) return;
-  normal_ref_ = true;
-  std::vector<std::vector<Real>*> c;
-  for (auto& a : n_ref) c.push_back(&a);
-  registry.add_real("reference_normal", "-", "wall normal of a moving repulsive surface particle at zero angle", false,
-                    FieldRole::State, c);
-  registry.resize(size());
+  if (!motion_ || !wall_normals_) return;
+  add_optional(registry, normal_ref_, n_ref, "reference_normal", "-",
+               "wall normal of a moving repulsive surface particle at zero angle", FieldRole::State, size());
 }
 
 template <int Dim>
 void Particles<Dim>::enable_motion() {
   if (motion_) return;
-  motion_ = true;
-  std::vector<std::vector<Real>*> c;
-  for (auto& a : x_ref) c.push_back(&a);
-  registry.add_real("reference_position", "m", "position of a moving wall particle at zero displacement", false,
-                    FieldRole::State, c);
-  registry.resize(size());
+  add_optional(registry, motion_, x_ref, "reference_position", "m",
+               "position of a moving wall particle at zero displacement", FieldRole::State, size());
   enable_normal_ref();
 }
 
