@@ -51,6 +51,12 @@ TEST(MemoryEstimate, OptionsThatAddFieldsCostMore) {
   EXPECT_DOUBLE_EQ(estimate_memory(beeman).bytes_per_particle - b0, (2 * 2 + 2 - 2) * 8.0);
   EXPECT_DOUBLE_EQ(estimate_memory(verlet).bytes_per_particle - b0, -2 * 8.0);
   EXPECT_DOUBLE_EQ(estimate_memory(mdbc).bytes_per_particle - b0, 2 * 8.0);
+  // XSPH (on by default, 0.5): its correction, Dim doubles; without it the
+  // store keeps no array of zeros, and a run registers none.
+  const auto no_xsph = test::case_from_text(test::still_water_2d_case(), {"physics.xsph=0"});
+  EXPECT_DOUBLE_EQ(estimate_memory(no_xsph).bytes_per_particle - b0, -2 * 8.0);
+  EXPECT_EQ(Simulation<2>(no_xsph).particles().registry.find("xsph"), nullptr);
+  EXPECT_NE(Simulation<2>(base).particles().registry.find("xsph"), nullptr);
   // Shifting's work space (2D): dr, normal, shift (Dim each) and div; with
   // the Taylor correction also grad rho (Dim), grad v (Dim^2), the velocity
   // and density corrections (Dim + 1).
