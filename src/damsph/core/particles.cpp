@@ -181,6 +181,7 @@ namespace {
 template <std::size_t N>
 std::vector<std::vector<Real>*> comps(std::array<std::vector<Real>, N>& a) {
   std::vector<std::vector<Real>*> r;
+  r.reserve(N);
   for (auto& c : a) r.push_back(&c);
   return r;
 }
