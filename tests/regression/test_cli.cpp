@@ -454,7 +454,7 @@ std::map<std::string, std::string> files_under(const fs::path& dir) {
 // for the CPU at run time (AVX-512, AVX2 or the SSE2 baseline);
 // DAMSPH_SIMD=baseline forces the baseline. Both must give the same frames
 // byte for byte, in 2D and 3D, with every kernel, viscosity and diffusion
-// option and with the kernel-gradient correction.
+// option, with the kernel-gradient correction and with the tensile correction.
 TEST(Cli, DispatchedAndBaselineSimdGiveTheSameBytes) {
   const auto dir = damsph::test::temp_dir("cli_simd");
   const auto version = run("--version");
@@ -486,6 +486,9 @@ TEST(Cli, DispatchedAndBaselineSimdGiveTheSameBytes) {
                               {"3d", tiny3d, ""},
                               {"2d_cubic_laminar_fourtakas_kgc", kTiny, fourtakas_kgc},
                               {"2d_quadratic_sps_molteni", kTiny, molteni_sps},
+                              {"2d_tensile", kTiny,
+                               " --set physics.tensile_correction.model=monaghan"
+                               " --set physics.tensile_correction.epsilon_positive=0.01"},
                               {"3d_gaussian_fourtakas", tiny3d,
                                " --set physics.kernel=gaussian"
                                " --set 'physics.density_diffusion={ model = \"fourtakas\", delta = 0.1 }'"}};
