@@ -59,6 +59,7 @@ add_library(damsph_core
   src/damsph/solver/pair_loops/quadratic.cpp
   src/damsph/solver/pair_loops/wendland.cpp
   src/damsph/solver/simulation.cpp
+  src/damsph/solver/decomposition.cpp
   src/damsph/solver/run.cpp
   src/damsph/solver/run_folder.cpp
   src/damsph/solver/study.cpp

@@ -140,6 +140,7 @@ struct Args {
   std::vector<std::string> sets;
   int threads = 0;
   bool frozen_split = false;
+  std::string decomposition = "replicated";
   bool force = false, quiet = false, quick = false;
   CLI::App *check = nullptr, *run = nullptr, *resume = nullptr, *geometry = nullptr, *kernels = nullptr,
            *sweep = nullptr, *validate = nullptr;
@@ -166,6 +167,11 @@ void frozen_split_flag(CLI::App* c, Args& a) {
   c->add_flag("--frozen-rank-split", a.frozen_split,
               "on several MPI ranks, keep the first split of the rate pass instead of rebalancing every pass "
               "(to measure the rebalancing; the same results)");
+  c->add_option("--decomposition", a.decomposition,
+                "on several MPI ranks: 'replicated' (every rank holds the whole store and computes its share of "
+                "the rate pass) or 'space' (each rank holds the particles of its slab of space and a halo; the "
+                "same results)")
+      ->check(CLI::IsMember({"replicated", "space"}));
 }
 
 void add_commands(CLI::App& app, Args& a) {
@@ -321,6 +327,7 @@ int dispatch(const Args& a) {
     opt.progress = !a.quiet;
     opt.console_log = !a.quiet;
     opt.frozen_rank_split = a.frozen_split;
+    opt.decompose = a.decomposition == "space";
     return run_exit_code(damsph::resume_run(a.out_dir, a.sets, opt));
   }
   const damsph::CaseConfig cfg = damsph::read_case(a.case_file, a.sets);
@@ -338,6 +345,7 @@ int dispatch(const Args& a) {
   opt.progress = !a.quiet;
   opt.console_log = !a.quiet;
   opt.frozen_rank_split = a.frozen_split;
+  opt.decompose = a.decomposition == "space";
   return run_exit_code(damsph::run_case(cfg, opt));
 }
 

@@ -44,8 +44,9 @@ void expect_same_outputs(const fs::path& a, const fs::path& b, std::size_t min_f
 
 // The plain run (no mpirun), then the same case on each rank count; every
 // output compared with the plain run's.
+// `mpi_sets`: options of the runs under mpirun only (--decomposition).
 void expect_rank_counts_agree(const std::string& name, const std::string& text, const std::vector<int>& counts,
-                              std::size_t min_files, const std::string& sets = "") {
+                              std::size_t min_files, const std::string& sets = "", const std::string& mpi_sets = "") {
   const auto dir = damsph::test::temp_dir(name);
   const auto file = damsph::test::write_text(dir / "case.toml", text);
   const auto plain = dir / "plain";
@@ -57,7 +58,7 @@ void expect_rank_counts_agree(const std::string& name, const std::string& text, 
   for (const int n : counts) {
     const auto out = dir / ("np" + std::to_string(n));
     res = sh("$M -np " + std::to_string(n) + " $D run " + file.string() + " --out " + out.string() +
-             " --quiet --threads 1" + sets);
+             " --quiet --threads 1" + sets + mpi_sets);
     ASSERT_EQ(res.code, 0) << n << " ranks: " << res.output;
     EXPECT_TRUE(res.output.empty()) << n << " ranks, --quiet: " << res.output;
     EXPECT_EQ(damsph::summary_field(read_text(out / "summary.json"), "ranks"), std::to_string(n));
@@ -227,6 +228,85 @@ TEST(MpiRanks, TerminatedOnTwoRanksStopsTogetherAndResumesOnOne) {
   res = sh("$D run " + file.string() + " --out " + (dir / "plain").string() + sets + " --set time.end=" + end);
   ASSERT_EQ(res.code, 0) << res.output;
   expect_same_outputs(dir / "plain", t, 8);
+  fs::remove_all(dir);
+}
+
+// Domain decomposition (--decomposition space): each rank holds its slab's
+// particles and a halo; the same bits as the plain run (one rank under
+// mpirun is one slab), with mDBC walls (a halo two queries and a ghost
+// offset deep), a lifting gate, probes, a gauge and profiles.
+TEST(MpiDecomposed, GateCase2dSameBitsOn1To4Ranks) {
+  SKIP_WITHOUT_MPI();
+  expect_rank_counts_agree("mpi_dd_gate", gate_case(false, "mdbc"), {1, 2, 3, 4}, 14, " --set particles.dx=0.005",
+                           " --decomposition space");
+}
+
+TEST(MpiDecomposed, Obstacle3dSameBitsOn2And4Ranks) {
+  SKIP_WITHOUT_MPI();
+  expect_rank_counts_agree("mpi_dd_box3d", box_3d_case(), {2, 4}, 8, "", " --decomposition space");
+}
+
+// Migration under a fast flow: to 0.12 s the released water runs along the
+// 4 ranks' slabs (over 1 m/s), particles cross slab faces every few steps
+// and the slabs move with the water; the same bits as the plain run, and
+// the first rank's log counts its halo and the particles that crossed.
+TEST(MpiDecomposed, ParticlesMigrateUnderAFastFlowSameBits) {
+  SKIP_WITHOUT_MPI();
+  const auto dir = damsph::test::temp_dir("mpi_dd_migrate");
+  const auto file = damsph::test::write_text(dir / "case.toml", gate_case(false, "dynamic"));
+  const std::string sets = " --quiet --threads 1 --set particles.dx=0.005 --set time.end=0.12";
+  auto res = sh("$D run " + file.string() + " --out " + (dir / "plain").string() + sets);
+  ASSERT_EQ(res.code, 0) << res.output;
+  const auto out = dir / "np4";
+  res = sh("$M -np 4 $D run " + file.string() + " --out " + out.string() + sets + " --decomposition space");
+  ASSERT_EQ(res.code, 0) << res.output;
+  expect_same_outputs(dir / "plain", out, 14);
+  const auto log = read_text(out / "damsph.log");
+  const auto at = log.find("domain decomposition:");
+  ASSERT_NE(at, std::string::npos) << log;
+  // "... B a particle, N halo particles at its last pass, M particles moved ..."
+  std::istringstream line(log.substr(log.find(" B a particle, ", at) + 15));
+  std::size_t halo = 0, moved = 0;
+  std::string word;
+  line >> halo >> word >> word >> word >> word >> word >> word >> moved;
+  EXPECT_GT(halo, 50u) << log.substr(at, 200);
+  EXPECT_GT(moved, 100u) << log.substr(at, 200);
+  fs::remove_all(dir);
+}
+
+// Stopped decomposed on 2 ranks, resumed decomposed on 3: the checkpoint is
+// the whole store, which each rank reads and keeps its slab of.
+TEST(MpiDecomposed, StoppedOnTwoRanksResumedOnThreeSameBits) {
+  SKIP_WITHOUT_MPI();
+  const auto dir = damsph::test::temp_dir("mpi_dd_restart");
+  const auto file = damsph::test::write_text(dir / "case.toml", gate_case(false, "dynamic"));
+  const std::string sets = " --quiet --threads 1 --set particles.dx=0.005";
+  auto res = sh("$D run " + file.string() + " --out " + (dir / "plain").string() + sets);
+  ASSERT_EQ(res.code, 0) << res.output;
+  const auto cut = dir / "cut";
+  res = sh("$M -np 2 $D run " + file.string() + " --out " + cut.string() + sets +
+           " --decomposition space --set time.max_steps=90");
+  ASSERT_EQ(res.code, 0) << res.output;
+  EXPECT_EQ(damsph::summary_field(read_text(cut / "summary.json"), "status"), "stopped");
+  res = sh("$M -np 3 $D resume " + cut.string() + " --quiet --threads 1 --decomposition space --set time.max_steps=0");
+  ASSERT_EQ(res.code, 0) << res.output;
+  EXPECT_EQ(damsph::summary_field(read_text(cut / "summary.json"), "status"), "completed");
+  expect_same_outputs(dir / "plain", cut, 14);
+  fs::remove_all(dir);
+}
+
+// What it does not cover yet is refused with the reason, exit 2, nothing
+// written.
+TEST(MpiDecomposed, RefusesFloatingBodiesWithTheReason) {
+  SKIP_WITHOUT_MPI();
+  const auto dir = damsph::test::temp_dir("mpi_dd_float");
+  const auto file = damsph::test::write_text(dir / "case.toml", gate_case(true, "dynamic"));
+  const auto res =
+      sh("$M -np 2 $D run " + file.string() + " --out " + (dir / "out").string() + " --quiet --decomposition space");
+  EXPECT_EQ(res.code, 2) << res.output;
+  EXPECT_NE(res.output.find("--decomposition space does not cover floating obstacles"), std::string::npos)
+      << res.output;
+  EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
   fs::remove_all(dir);
 }
 

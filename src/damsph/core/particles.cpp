@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cstring>
 #include <functional>
 
 #include "damsph/core/check.hpp"
@@ -177,6 +178,58 @@ void FieldRegistry::resize(std::size_t n) {
 }
 
 namespace {
+// f(data pointer, element size, array length) for every registered array.
+template <class Fields, class F>
+void each_array(Fields& fields, F&& f) {
+  for (auto& fi : fields)
+    std::visit(
+        [&](auto& comps) {
+          for (auto* c : comps) f(reinterpret_cast<std::byte*>(c->data()), sizeof(*c->data()), c->size());
+        },
+        fi.components);
+}
+}  // namespace
+
+std::size_t FieldRegistry::record_bytes() const {
+  std::size_t b = 0;
+  each_array(fields_, [&](const std::byte*, std::size_t size, std::size_t) { b += size; });
+  return b;
+}
+
+void FieldRegistry::pack(std::span<const std::uint32_t> which, std::vector<std::byte>& out) const {
+  std::size_t at = out.size();
+  out.resize(at + which.size() * record_bytes());
+  each_array(fields_, [&](const std::byte* data, std::size_t size, std::size_t) {
+    for (const std::uint32_t i : which) {
+      std::memcpy(out.data() + at, data + i * size, size);
+      at += size;
+    }
+  });
+}
+
+void FieldRegistry::unpack(std::span<const std::byte> in, std::span<const std::uint32_t> dest) {
+  DAMSPH_CHECK(in.size() == dest.size() * record_bytes(), "unpack: the buffer is not whole particles");
+  std::size_t at = 0;
+  each_array(fields_, [&](std::byte* data, std::size_t size, std::size_t n) {
+    for (const std::uint32_t i : dest) {
+      DAMSPH_CHECK(i < n, "unpack: index past the store");
+      std::memcpy(data + i * size, in.data() + at, size);
+      at += size;
+    }
+  });
+}
+
+void FieldRegistry::compact(std::span<const std::uint32_t> keep) {
+  for (std::size_t k = 1; k < keep.size(); ++k) DAMSPH_CHECK(keep[k - 1] < keep[k], "compact: keep not increasing");
+  // keep[k] >= k: moving forward never overwrites a value still to be read.
+  each_array(fields_, [&](std::byte* data, std::size_t size, std::size_t) {
+    for (std::size_t k = 0; k < keep.size(); ++k)
+      if (keep[k] != k) std::memcpy(data + k * size, data + keep[k] * size, size);
+  });
+  resize(keep.size());
+}
+
+namespace {
 // One pointer per component of a vector field, as the registry takes them.
 template <std::size_t N>
 std::vector<std::vector<Real>*> comps(std::array<std::vector<Real>, N>& a) {
@@ -271,6 +324,24 @@ void Particles<Dim>::enable_motion() {
   add_optional(registry, motion_, x_ref, "reference_position", "m",
                "position of a moving wall particle at zero displacement", FieldRole::State, size());
   enable_normal_ref();
+}
+
+template <int Dim>
+void Particles<Dim>::same_fields_as(const Particles& o) {
+  for (const auto& f : o.registry.fields()) {
+    if (f.name == "position_n") enable_step_positions();
+    if (f.name == "xsph") enable_xsph();
+    if (f.name == "acceleration_prev") enable_history();
+    if (f.name == "ghost_offset") enable_ghosts();
+    if (f.name == "wall_normal") enable_wall_normals();
+    if (f.name == "reference_position") enable_motion();
+  }
+  mass = o.mass;
+  const auto& a = registry.fields();
+  const auto& b = o.registry.fields();
+  DAMSPH_CHECK(a.size() == b.size(), "same_fields_as: another set of fields");
+  for (std::size_t k = 0; k < a.size() && k < b.size(); ++k)
+    DAMSPH_CHECK(a[k].name == b[k].name, "same_fields_as: field " + b[k].name + " in another place");
 }
 
 template <int Dim>

@@ -6,6 +6,7 @@
 // through it, so a newly added field can never be left unsorted.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -61,6 +62,17 @@ class FieldRegistry {
   }
   // Resize every registered array (new entries value-initialised).
   void resize(std::size_t n);
+
+  // Whole particles as bytes, every registered array (all roles), for
+  // sending them to another rank: record_bytes() per particle. pack()
+  // appends the particles `which` to `out`, array by array; unpack() puts
+  // the count = dest.size() particles of such a buffer at indices dest.
+  std::size_t record_bytes() const;
+  void pack(std::span<const std::uint32_t> which, std::vector<std::byte>& out) const;
+  void unpack(std::span<const std::byte> in, std::span<const std::uint32_t> dest);
+  // Keeps the particles `keep` (strictly increasing), in place, every
+  // array (all roles: the rates stay with their particles).
+  void compact(std::span<const std::uint32_t> keep);
   // DAMSPH_CHECK that every registered array has n entries (nothing when
   // the checks are compiled out).
   void check_lengths(std::size_t n) const;
@@ -152,6 +164,9 @@ struct Particles {
 
   Particles();
   Particles(const Particles&) = delete;  // registry holds pointers into members
+  // Registers the optional fields `o` has, in its order (a store to copy
+  // o's particles into, field for field).
+  void same_fields_as(const Particles& o);
   Particles& operator=(const Particles&) = delete;
 
   std::size_t size() const { return rho.size(); }

@@ -59,6 +59,10 @@ class CellList {
 
   Real radius() const { return radius_; }
   std::size_t cell_count() const { return cells_; }
+  // Cells along axis d, and how many cells a query spans each way.
+  std::int64_t cells_along(int d) const { return n_[d]; }
+  int split() const { return split_; }
+  Real cell_width() const { return 1 / inv_cell_; }
   // Whether the last build() binned fluid and boundary particles apart.
   bool split_by_kind() const { return groups_ == 2; }
 
@@ -101,6 +105,30 @@ class CellList {
     }
     cell_start_.back() = static_cast<std::uint32_t>(n);
     if constexpr (checks_enabled) check_binning(perm, cell, kind);
+  }
+
+  // Orders each cell's particles in `perm` (from build()) by key[old index]
+  // (the particle ids): the binned order is then a function of the
+  // particles' cells and ids only, not of the store's earlier order, so a
+  // rank holding part of the particles bins its part in the same relative
+  // order as one rank holding all (the neighbour sums keep their order).
+  // The stable sort leaves each cell nearly in id order (its particles come
+  // from a few earlier cells, each in id order): an insertion sort is near
+  // linear.
+  void order_cells_by(std::span<const std::uint32_t> key, std::vector<std::uint32_t>& perm) const {
+    const auto groups = static_cast<std::int64_t>(cell_start_.size() - 1);
+#pragma omp parallel for schedule(static, 1024)
+    for (std::int64_t c = 0; c < groups; ++c) {
+      std::uint32_t* run = perm.data() + cell_start_[static_cast<std::size_t>(c)];
+      const std::uint32_t len = cell_start_[static_cast<std::size_t>(c) + 1] - cell_start_[static_cast<std::size_t>(c)];
+      for (std::uint32_t a = 1; a < len; ++a) {
+        const std::uint32_t moving = run[a];
+        const std::uint32_t k = key[moving];
+        std::uint32_t b = a;
+        for (; b > 0 && key[run[b - 1]] > k; --b) run[b] = run[b - 1];
+        run[b] = moving;
+      }
+    }
   }
 
   // What the queries rely on: cell_start monotonic and ending at n, each

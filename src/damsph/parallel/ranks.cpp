@@ -1,5 +1,6 @@
 #include "damsph/parallel/ranks.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <initializer_list>
@@ -122,6 +123,87 @@ Real Ranks::min(Real x) const {
   return out;
 }
 
+Real Ranks::max(Real x) const {
+  if (size == 1) return x;
+  Real out = x;
+  MPI_Allreduce(&x, &out, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  return out;
+}
+
+void Ranks::sum(ExactSum& s) const {
+  if (size == 1) return;
+  const auto l = s.normalized_limbs();
+  static_assert(sizeof(long long) == sizeof(std::int64_t));
+  MPI_Allreduce(MPI_IN_PLACE, l.data(), static_cast<int>(l.size()), MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+}
+
+void Ranks::sum(std::span<std::uint64_t> values) const {
+  if (size == 1 || values.empty()) return;
+  MPI_Allreduce(MPI_IN_PLACE, values.data(), static_cast<int>(values.size()), MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+}
+
+namespace {
+int mpi_count(std::size_t n) {
+  if (n > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw std::length_error("exchange: more bytes than MPI counts hold");
+  return static_cast<int>(n);
+}
+}  // namespace
+
+std::vector<std::byte> Ranks::exchange(const std::vector<std::vector<std::byte>>& send,
+                                       std::vector<IndexRange>& parts) const {
+  const auto n = static_cast<std::size_t>(size);
+  if (send.size() != n) throw std::logic_error("exchange: one buffer per rank");
+  if (size == 1) {
+    parts.assign(1, {0, send[0].size()});
+    return send[0];
+  }
+  std::vector<int> scount(n), sdispl(n), rcount(n), rdispl(n);
+  std::vector<std::byte> out_buf;
+  std::size_t total = 0;
+  for (std::size_t r = 0; r < n; ++r) {
+    scount[r] = mpi_count(send[r].size());
+    sdispl[r] = mpi_count(total);
+    total += send[r].size();
+  }
+  std::vector<std::byte> flat(total);
+  for (std::size_t r = 0; r < n; ++r)
+    std::copy(send[r].begin(), send[r].end(), flat.begin() + static_cast<std::ptrdiff_t>(sdispl[r]));
+  MPI_Alltoall(scount.data(), 1, MPI_INT, rcount.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  parts.assign(n, {});
+  std::size_t got = 0;
+  for (std::size_t r = 0; r < n; ++r) {
+    rdispl[r] = mpi_count(got);
+    parts[r] = {got, got + static_cast<std::size_t>(rcount[r])};
+    got += static_cast<std::size_t>(rcount[r]);
+  }
+  out_buf.resize(got);
+  MPI_Alltoallv(flat.data(), scount.data(), sdispl.data(), MPI_BYTE, out_buf.data(), rcount.data(), rdispl.data(),
+                MPI_BYTE, MPI_COMM_WORLD);
+  return out_buf;
+}
+
+std::vector<std::byte> Ranks::allgather(std::span<const std::byte> mine, std::vector<IndexRange>& parts) const {
+  const auto n = static_cast<std::size_t>(size);
+  if (size == 1) {
+    parts.assign(1, {0, mine.size()});
+    return {mine.begin(), mine.end()};
+  }
+  const int count = mpi_count(mine.size());
+  std::vector<int> counts(n), displs(n);
+  MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  parts.assign(n, {});
+  std::size_t total = 0;
+  for (std::size_t r = 0; r < n; ++r) {
+    displs[r] = mpi_count(total);
+    parts[r] = {total, total + static_cast<std::size_t>(counts[r])};
+    total += static_cast<std::size_t>(counts[r]);
+  }
+  std::vector<std::byte> out(total);
+  MPI_Allgatherv(mine.data(), count, MPI_BYTE, out.data(), counts.data(), displs.data(), MPI_BYTE, MPI_COMM_WORLD);
+  return out;
+}
+
 bool Ranks::any(bool x) const {
   if (size == 1) return x;
   int in = x ? 1 : 0, out = 0;
@@ -142,6 +224,18 @@ MpiSession::~MpiSession() = default;
 Ranks Ranks::world() { return {}; }
 void Ranks::allgather(std::span<Real>, std::span<const IndexRange>) const {}
 Real Ranks::min(Real x) const { return x; }
+Real Ranks::max(Real x) const { return x; }
+void Ranks::sum(ExactSum&) const {}
+void Ranks::sum(std::span<std::uint64_t>) const {}
+std::vector<std::byte> Ranks::exchange(const std::vector<std::vector<std::byte>>& send,
+                                       std::vector<IndexRange>& parts) const {
+  parts.assign(1, {0, send.at(0).size()});
+  return send.at(0);
+}
+std::vector<std::byte> Ranks::allgather(std::span<const std::byte> mine, std::vector<IndexRange>& parts) const {
+  parts.assign(1, {0, mine.size()});
+  return {mine.begin(), mine.end()};
+}
 bool Ranks::any(bool x) const { return x; }
 void Ranks::abort(int code) const { std::exit(code); }
 

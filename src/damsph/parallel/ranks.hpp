@@ -11,9 +11,11 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
+#include "damsph/core/exact_sum.hpp"
 #include "damsph/core/types.hpp"
 
 namespace damsph {
@@ -59,8 +61,20 @@ struct Ranks {
   // Every rank holds its own part of `data`, parts[rank] (one range per
   // rank, contiguous and in order); afterwards every rank holds all of it.
   void allgather(std::span<Real> data, std::span<const IndexRange> parts) const;
-  // The minimum over the ranks (exact: no rounding).
+  // The minimum and maximum over the ranks (exact: no rounding).
   Real min(Real x) const;
+  Real max(Real x) const;
+  // The exact sum over the ranks of each rank's partial sum, on every rank.
+  void sum(ExactSum& s) const;
+  // Element by element integer sums over the ranks, on every rank.
+  void sum(std::span<std::uint64_t> values) const;
+  // Bytes to every rank: send[r] goes to rank r; returns what each rank
+  // sent to this one, in rank order (one buffer), with each part's range.
+  std::vector<std::byte> exchange(const std::vector<std::vector<std::byte>>& send,
+                                  std::vector<IndexRange>& parts) const;
+  // Every rank's `mine`, concatenated in rank order, on every rank, with
+  // each rank's range.
+  std::vector<std::byte> allgather(std::span<const std::byte> mine, std::vector<IndexRange>& parts) const;
   // Whether `x` holds on any rank: for a decision all ranks must take at the
   // same step (a signal reaches the ranks at different times).
   bool any(bool x) const;

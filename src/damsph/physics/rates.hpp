@@ -30,6 +30,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "damsph/core/exact_sum.hpp"
 #include "damsph/core/particles.hpp"
 #include "damsph/nsearch/cell_list.hpp"
 #include "damsph/nsearch/near_batch.hpp"
@@ -46,17 +47,21 @@ struct RateLimits {
   Real dt_force = std::numeric_limits<Real>::infinity();  // s
   Real dt_cv = std::numeric_limits<Real>::infinity();     // s
   // sum_a m_a de_a/dt: the rate of change of the fluid's thermal energy
-  // (J/s, J/s/m in 2D). Summed in fixed blocks, so reproducible.
+  // (J/s, J/s/m in 2D). Summed exactly (ExactSum), so reproducible.
   Real thermal_rate = 0;
 };
 
 // The blocks of rate_block particles one evaluation computes, [lo, hi)
 // (default all; the others keep their rates, for a caller that gathers them
-// from elsewhere), and where it puts each block's heat (one per block).
+// from elsewhere); the particles it leaves out (`skip`, when not empty:
+// another rank's, held as neighbours only); and where it adds the exact
+// heat of the particles it computed (when not null: a caller that sums it
+// over ranks).
 struct RateBlocks {
   std::size_t lo = 0;
   std::size_t hi = std::numeric_limits<std::size_t>::max();
-  std::span<Real> heat;  // when not empty
+  std::span<const std::uint8_t> skip;
+  ExactSum* heat = nullptr;
 };
 
 struct RateParams {
@@ -341,7 +346,7 @@ struct RatePass {
     Real dtf = std::numeric_limits<Real>::infinity();
     Real dtcv = std::numeric_limits<Real>::infinity();
     const std::size_t blocks = (n + rate_block - 1) / rate_block;
-    std::vector<Real> block_heat(blocks, 0);
+    std::vector<ExactSum> thread_heat(static_cast<std::size_t>(omp_get_max_threads()));
     const std::size_t blk_hi = std::min(blocks, prm.blocks.hi);
     // Each thread takes the blocks of its range of the store's split, and
     // times them: the next split balances these times. Each particle's sums
@@ -360,23 +365,24 @@ struct RatePass {
       const std::size_t hi = std::min(blk_hi, (mine.hi + rate_block - 1) / rate_block);
       for (std::size_t blk = lo; blk < hi; ++blk) {
         const auto t0 = std::chrono::steady_clock::now();
-        block_heat[blk] = block(blk, dtf, dtcv);
+        block(blk, dtf, dtcv, thread_heat[static_cast<std::size_t>(omp_get_thread_num())]);
         seconds[blk] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       }
     }
     P.threads.rebalance(n, omp_get_max_threads());
-    if (prm.blocks.heat.size() == blocks) std::copy(block_heat.begin(), block_heat.end(), prm.blocks.heat.begin());
-    Real heat = 0;
-    for (const Real b : block_heat) heat += b;
-    return {dtf, dtcv, heat};
+    ExactSum heat;
+    for (const auto& t : thread_heat) heat += t;
+    if (prm.blocks.heat) *prm.blocks.heat += heat;
+    return {dtf, dtcv, heat.value()};
   }
 
-  // One block's rates; returns its heat, lowers the time-step limits.
-  Real block(std::size_t blk, Real& dtf, Real& dtcv) {
+  // One block's rates: adds its heat, lowers the time-step limits.
+  void block(std::size_t blk, Real& dtf, Real& dtcv, ExactSum& heat) {
     const auto fluid_kind = static_cast<std::uint8_t>(Kind::Fluid);
-    Real heat = 0;
     const std::size_t end = std::min(P.size(), (blk + 1) * rate_block);
+    const bool skipping = !prm.blocks.skip.empty();
     for (std::size_t i = blk * rate_block; i < end; ++i) {
+      if (skipping && prm.blocks.skip[i] != 0) continue;
       if (P.kind[i] != fluid_kind) {
         wall(i);
         continue;
@@ -384,7 +390,7 @@ struct RatePass {
       const Real c_a = eos.sound_speed(P.rho[i]);
       const FluidSums<Dim> s = fluid(i, c_a);
       P.drho[i] = s.drho;
-      heat += m * s.de;
+      heat.add(m * s.de);
       for (int d = 0; d < Dim; ++d) P.acc[d][i] = s.acc[d];
       if (P.has_xsph())
         for (int d = 0; d < Dim; ++d) P.xsph[d][i] = prm.xsph_eps * s.xs[d];
@@ -392,7 +398,6 @@ struct RatePass {
       if (f > 0) dtf = std::min(dtf, std::sqrt(h / f));
       dtcv = std::min(dtcv, h / (c_a + s.visc_max));
     }
-    return heat;
   }
 };
 }  // namespace detail

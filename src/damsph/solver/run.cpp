@@ -294,8 +294,31 @@ struct Session {
 
   double wall() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); }
 
+  // Whether this rank writes anything now (write_outputs).
+  bool outputs_due(bool at_end) const {
+    const auto& sch = st.schedule;
+    const Real t = sim.time();
+    auto due = [&](const Cadence& k) { return at_end ? k.missing_at_end(t) : k.due(t, eps); };
+    if (c.output.frames && due(sch.frames)) return true;
+    if (!writers) return false;
+    const auto& profiles = c.output.profile_times;
+    return (sch.next_profile < profiles.size() && t >= profiles[sch.next_profile] - 1e-12) ||
+           (!c.gauges.empty() && due(sch.gauges)) || due(sch.series) || due(sch.forces) || due(sch.probes) ||
+           (!c.sensors.empty() && due(sch.sensors));
+  }
+
   // Every output due now; `at_end` adds what the last step did not write.
+  // Decomposed, the outputs read the whole store, assembled on every rank
+  // when any rank writes (frames come as one piece a rank).
   void write_outputs(bool at_end) {
+    if (!sim.holds_part()) return write_due(at_end);
+    if (!sim.ranks().any(outputs_due(at_end))) return;
+    sim.assemble();
+    write_due(at_end);
+    sim.disperse();
+  }
+
+  void write_due(bool at_end) {
     auto& sch = st.schedule;
     const Real t = sim.time();
     auto due = [&](const Cadence& k) { return at_end ? k.missing_at_end(t) : k.due(t, eps); };
@@ -420,14 +443,26 @@ std::optional<Instability> step_to_end(Session<Dim>& r, spdlog::logger& progress
     const auto now = std::chrono::steady_clock::now();
     // Every rank stops after the same step (the others would wait for it).
     if (sim.ranks().any(stop_signal.load() != 0)) break;
-    if (!r.writers) continue;  // the rest writes files and lines
-    const bool wall_due = c.output.checkpoint_wall > 0 &&
-                          std::chrono::duration<double>(now - last_checkpoint).count() >= c.output.checkpoint_wall;
-    if (sch.checkpoints.due(sim.time(), r.eps) || wall_due) {
-      if (sim.time() < c.time.end - r.eps) r.checkpoint();  // the end writes its own
-      sch.checkpoints.written(sim.time(), r.eps);
-      last_checkpoint = now;
+    // The first rank decides on a checkpoint; decomposed, every rank gives
+    // its part to the whole store it writes.
+    bool checkpoint_due = false;
+    if (r.writers) {
+      const bool wall_due = c.output.checkpoint_wall > 0 &&
+                            std::chrono::duration<double>(now - last_checkpoint).count() >= c.output.checkpoint_wall;
+      checkpoint_due = sch.checkpoints.due(sim.time(), r.eps) || wall_due;
     }
+    if (sim.holds_part()) checkpoint_due = sim.ranks().any(checkpoint_due);
+    if (checkpoint_due) {
+      const bool part = sim.holds_part();
+      if (part) sim.assemble();
+      if (r.writers && sim.time() < c.time.end - r.eps) r.checkpoint();  // the end writes its own
+      if (part) sim.disperse();
+      if (r.writers) {
+        sch.checkpoints.written(sim.time(), r.eps);
+        last_checkpoint = now;
+      }
+    }
+    if (!r.writers) continue;  // the rest writes files and lines
     // A live run says so at least every 10 s: status "running" with a
     // stale heartbeat is a run that died.
     if (now - last_heartbeat > std::chrono::seconds(10)) {
@@ -472,6 +507,9 @@ void finish_run(Session<Dim>& r, const std::optional<Instability>& bad, spdlog::
   auto& s = r.s;
   const int sig = stop_signal.load();
   const bool reached_end = !bad && sim.time() >= c.time.end - r.eps;
+  const double part_bytes = sim.bytes_per_particle();
+  const std::size_t halo = sim.last_halo_count(), migrated = sim.migrated_count();
+  sim.assemble();  // decomposed: the last outputs and figures read the whole store
   if (reached_end) r.write_outputs(true);
   s.steps = sim.steps();
   s.force_evaluations = sim.force_evaluations();
@@ -499,6 +537,11 @@ void finish_run(Session<Dim>& r, const std::optional<Instability>& bad, spdlog::
              r.wall() > 0 ? 100 * s.exchange_seconds / r.wall() : 0.0);
     log.info("rate passes: the slowest rank took {:.3f} x the ranks' mean; splitting them {:.3g} s ({})",
              s.rate_imbalance, s.split_seconds, r.opt.frozen_rank_split ? "the first split kept" : "every pass");
+    if (sim.decomposed())
+      log.info(
+          "domain decomposition: slabs of cell columns along x; the first rank's part {:.0f} B a particle, "
+          "{} halo particles at its last pass, {} particles moved in or out over the run",
+          part_bytes, halo, migrated);
   }
   if (bad) {
     s.status = "unstable";
@@ -543,6 +586,13 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
   if (!resuming && root) check_output_folder(opt.out, opt.force, c.file);
   Simulation<Dim> sim(c);
   sim.freeze_rank_split(opt.frozen_rank_split);
+  if (opt.decompose) {
+    try {
+      sim.decompose();
+    } catch (const std::invalid_argument& e) {
+      throw CaseError(c.file, 0, "--decomposition", e.what());
+    }
+  }
   if (!resuming && root) {
     prepare_output_folder(opt.out, opt.force, c.file);
     fs::create_directories(opt.out / "frames");

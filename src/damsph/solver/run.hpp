@@ -31,6 +31,9 @@ struct RunOptions {
   // On several ranks: keep the first split of the rate pass (a measurement
   // of what rebalancing gains; the same bits; Simulation::freeze_rank_split).
   bool frozen_rank_split = false;
+  // On several ranks: domain decomposition (Simulation::decompose()) instead
+  // of the replicated store.
+  bool decompose = false;
 };
 
 struct RunSummary {

@@ -138,12 +138,20 @@ double Simulation<Dim>::bytes_per_particle() const {
 }
 
 // Sort by cell before every evaluation: neighbours become contiguous in
-// memory and the cell ranges stay exact after particles move.
+// memory and the cell ranges stay exact after particles move. Within a cell
+// by id, so the order (and every neighbour sum) depends on where the
+// particles are, not on which rank held them before.
 template <int Dim>
 void Simulation<Dim>::sort_by_cell(bool keep_step_state) {
   const PositionsView<Dim> X = P_->positions();
   cells_.build(X, perm_, cell_scratch_, P_->kind, &P_->threads);
+  cells_.order_cells_by(P_->id, perm_);
   cells_match_store_ = true;
+  if (decomposed_) {  // each particle's place in the whole store's order (cell_scratch_ is the reorder's scratch)
+    keys_.resize(perm_.size());
+    for (std::size_t k = 0; k < perm_.size(); ++k)
+      keys_[k] = (std::uint64_t{cell_scratch_[perm_[k]]} << 32) | P_->id[perm_[k]];
+  }
   P_->registry.apply_permutation(perm_, keep_step_state, &cell_scratch_, &P_->threads);
 }
 
@@ -160,16 +168,42 @@ int Simulation<Dim>::evaluations_per_step() const {
 
 template <int Dim>
 RateLimits Simulation<Dim>::evaluate_rates(bool keep_step_state) {
+  if (whole_) throw std::logic_error("evaluate_rates: the whole store is out (disperse() first)");
+  if (decomposed_) redistribute();
   sort_by_cell(keep_step_state);
   ++evaluations_;
   rates_valid_ = true;
-  if (ranks_.size > 1) split_rate_pass();
+  if (decomposed_) {
+    // The pass computes this rank's particles only; the halo is there as
+    // their neighbours (and for the passes before the rates: wall states,
+    // corrections) and leaves right after it.
+    halo_.resize(P_->size());
+    for (std::size_t i = 0; i < P_->size(); ++i) halo_[i] = owner_of(column_of(i)) != ranks_.rank ? 1 : 0;
+    pass_heat_ = ExactSum{};
+    rate_params_.blocks = RateBlocks{0, std::numeric_limits<std::size_t>::max(), halo_, &pass_heat_};
+  } else if (ranks_.size > 1) {
+    split_rate_pass();
+  }
   pass_start_ = std::chrono::steady_clock::now();
   const RateInputs<Dim> in{eos_, rate_params_, kgc_ ? &*kgc_ : nullptr};
   RateLimits l = std::visit(
       [&](const auto& kernel) { return evaluate_rates_with(kernel, *P_, cells_, viscosity_, diffusion_, in); },
       kernel_);
-  if (ranks_.size > 1) {
+  if (decomposed_) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double pass = std::chrono::duration<double>(t0 - pass_start_).count();
+    ExactSum passes;
+    passes.add(pass);
+    ranks_.sum(passes);
+    pass_max_seconds_ += ranks_.max(pass);
+    pass_mean_seconds_ += passes.value() / ranks_.size;
+    l.dt_force = ranks_.min(l.dt_force);
+    l.dt_cv = ranks_.min(l.dt_cv);
+    ranks_.sum(pass_heat_);
+    l.thermal_rate = pass_heat_.value();
+    drop_halo();
+    exchange_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  } else if (ranks_.size > 1) {
     share_rates(l);
   } else {
     const double pass = std::chrono::duration<double>(std::chrono::steady_clock::now() - pass_start_).count();
@@ -194,19 +228,18 @@ void Simulation<Dim>::split_rate_pass() {
     for (std::size_t i = 0; i < n; ++i) block_cost_[i / rate_block] += P.is_fluid(i) ? 8 : 1;
     rank_blocks_ = split_balanced(block_cost_, ranks_.size);
   }
-  block_heat_.assign(blocks, 0);
+  pass_heat_ = ExactSum{};
   const IndexRange mine = rank_blocks_[static_cast<std::size_t>(ranks_.rank)];
-  rate_params_.blocks = RateBlocks{mine.lo, mine.hi, block_heat_};
+  rate_params_.blocks = RateBlocks{mine.lo, mine.hi, {}, &pass_heat_};
   split_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // Every rank computed its blocks from the same state: gathering the rates
 // gives each rank the bits one rank computes alone. One all-gather per
 // evaluation (the latency, not the volume, is what costs on a busy node):
-// each rank's part packs its particles' rates field by field, its blocks'
-// heat, its time in the pass (for the imbalance figure only) and its two
-// time-step limits. The minima are exact, and the heat is summed over all
-// blocks in the order the pass sums them.
+// each rank's part packs its particles' rates field by field, its time in
+// the pass (for the imbalance figure only) and its two time-step limits.
+// The minima are exact, and so is the heat's sum over the ranks (ExactSum).
 template <int Dim>
 void Simulation<Dim>::share_rates(RateLimits& l) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -224,18 +257,17 @@ void Simulation<Dim>::share_rates(RateLimits& l) {
   std::size_t size = 0;
   for (std::size_t r = 0; r < ranks; ++r) {
     items[r] = {std::min(n, rank_blocks_[r].lo * rate_block), std::min(n, rank_blocks_[r].hi * rate_block)};
-    const std::size_t count = fields.size() * items[r].size() + rank_blocks_[r].size() + 3;
+    const std::size_t count = fields.size() * items[r].size() + 3;
     parts[r] = {size, size + count};
     size += count;
   }
   exchange_.resize(size);
-  // One rank's part of exchange_: its rates, block heats, then its pass
-  // time, dt_force and dt_cv.
+  // One rank's part of exchange_: its rates, then its pass time, dt_force
+  // and dt_cv.
   auto each_value = [&](std::size_t r, auto&& f) {
     std::size_t k = parts[r].lo;
     for (auto& field : fields)
       for (std::size_t i = items[r].lo; i < items[r].hi; ++i) f(exchange_[k++], field[i]);
-    for (std::size_t b = rank_blocks_[r].lo; b < rank_blocks_[r].hi; ++b) f(exchange_[k++], block_heat_[b]);
   };
   const auto me = static_cast<std::size_t>(ranks_.rank);
   each_value(me, [](Real& packed, Real value) { packed = value; });
@@ -255,9 +287,8 @@ void Simulation<Dim>::share_rates(RateLimits& l) {
     l.dt_force = std::min(l.dt_force, exchange_[parts[r].hi - 2]);
     l.dt_cv = std::min(l.dt_cv, exchange_[parts[r].hi - 1]);
   }
-  Real heat = 0;
-  for (const Real b : block_heat_) heat += b;
-  l.thermal_rate = heat;
+  ranks_.sum(pass_heat_);
+  l.thermal_rate = pass_heat_.value();
   exchange_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
@@ -605,11 +636,19 @@ void Simulation<Dim>::move_bodies(Real t) {
 template <int Dim>
 void Simulation<Dim>::apply_density_filter() {
   const bool history = std::visit([](const auto& i) { return i.keeps_history; }, integrator_);
-  sort_by_cell(history);
   rates_valid_ = false;
   const FilterKind kind = cfg_.physics.density_filter.model == FilterModel::Mls ? FilterKind::Mls : FilterKind::Shepard;
+  if (decomposed_) {
+    redistribute();
+    sort_by_cell(history);
+    halo_.resize(P_->size());
+    for (std::size_t i = 0; i < P_->size(); ++i) halo_[i] = owner_of(column_of(i)) != ranks_.rank ? 1 : 0;
+  } else {
+    sort_by_cell(history);
+  }
   // p is transient (refreshed before it is read): a free buffer for the filter.
   std::visit([&](const auto& kernel) { filter_density<Dim>(*P_, cells_, kernel, kind, P_->p); }, kernel_);
+  if (decomposed_) drop_halo();
 }
 
 // Shifting moves particles by a small fraction of dx and leaves the store's
@@ -682,8 +721,27 @@ std::optional<std::string> unhealthy(const Particles<Dim>& P, std::size_t i, Rea
 }
 }  // namespace
 
+// Decomposed, each rank first looks at its own particles only; where any
+// rank finds one to remove or one unhealthy (rare: a leak, an outflow, the
+// end of a run), or the energy check fails, the check runs on the whole
+// store, the code, bits and messages of one rank, and each rank takes its
+// part of what is left.
 template <int Dim>
 std::optional<Instability> Simulation<Dim>::check_health() {
+  bool trouble = false;
+  if (!holds_part()) return check_health_impl(false, trouble);
+  (void)check_health_impl(true, trouble);
+  if (!ranks_.any(trouble) && !energy_gain_exceeded()) return std::nullopt;
+  assemble();
+  auto bad = check_health_impl(false, trouble);
+  whole_ = false;
+  part_.reset();
+  keep_own_part();
+  return bad;
+}
+
+template <int Dim>
+std::optional<Instability> Simulation<Dim>::check_health_impl(bool scan_only, bool& trouble) {
   auto& P = *P_;
   const std::size_t n = P.size();
   const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
@@ -732,6 +790,10 @@ std::optional<Instability> Simulation<Dim>::check_health() {
       any_removed = any_removed || removable || outside(i) || in_solid(i);
     }
     first_bad = std::min(first_bad, mine);
+  }
+  if (scan_only) {
+    trouble = first_bad < n || any_removed;
+    return std::nullopt;
   }
   if (first_bad < n) return Instability{time_, steps_, P.id[first_bad], *unhealthy(P, first_bad, rho_lo, rho_hi)};
   if (auto gain = energy_health(); gain) return gain;
@@ -785,12 +847,19 @@ std::optional<Instability> Simulation<Dim>::check_health() {
 // numerical instability puts in, often where no density bound is crossed
 // yet. Checked every 10 steps.
 template <int Dim>
-std::optional<Instability> Simulation<Dim>::energy_health() const {
+bool Simulation<Dim>::energy_gain_exceeded() const {
   const Real limit = cfg_.health.max_energy_gain;
-  if (limit <= 0 || steps_ % 10 != 0 || initial_energy_ <= 0) return std::nullopt;
+  if (limit <= 0 || steps_ % 10 != 0 || initial_energy_ <= 0) return false;
+  const auto e = fluid_totals(*this);
+  return e.kinetic + e.potential + thermal_energy_ - initial_energy_ > limit * initial_energy_;
+}
+
+template <int Dim>
+std::optional<Instability> Simulation<Dim>::energy_health() const {
+  if (!energy_gain_exceeded()) return std::nullopt;
+  const Real limit = cfg_.health.max_energy_gain;
   const auto e = fluid_totals(*this);
   const double total = e.kinetic + e.potential + thermal_energy_;
-  if (total - initial_energy_ <= limit * initial_energy_) return std::nullopt;
   const auto& P = *P_;
   std::size_t fast = 0;
   Real v2max = -1;
@@ -812,6 +881,7 @@ std::optional<Instability> Simulation<Dim>::energy_health() const {
 
 template <int Dim>
 void Simulation<Dim>::save_state(CheckpointWriter& w) const {
+  if (holds_part()) throw std::logic_error("save_state: this rank holds its part only (assemble() first)");
   w.pod(time_);
   w.pod(thermal_energy_);
   w.pod(last_limits_);
@@ -898,6 +968,7 @@ void Simulation<Dim>::load_state(CheckpointReader& r) {
         },
         f.components);
   }
+  if (decomposed_) keep_own_part();  // every rank read the whole store
 }
 
 template <int Dim>
@@ -906,6 +977,7 @@ FluidTotals fluid_totals(const Simulation<Dim>& sim) {
   const auto& c = sim.config();
   const Real floor_z = c.tank.interior.lo[Dim - 1];
   FluidTotals e;
+  ExactSum kinetic, potential, mass;
   for (std::size_t i = 0; i < P.size(); ++i) {
     if (!P.is_fluid(i)) {
       ++e.boundary;
@@ -913,11 +985,25 @@ FluidTotals fluid_totals(const Simulation<Dim>& sim) {
     }
     ++e.fluid;
     const Real v2 = dot(P.vel(i), P.vel(i));
-    e.kinetic += 0.5 * P.mass * v2;
-    e.potential += P.mass * c.physics.gravity * (P.x[Dim - 1][i] - floor_z);
-    e.mass += P.mass;
+    kinetic.add(0.5 * P.mass * v2);
+    potential.add(P.mass * c.physics.gravity * (P.x[Dim - 1][i] - floor_z));
+    mass.add(P.mass);
     e.max_speed = std::max(e.max_speed, std::sqrt(v2));
   }
+  if (sim.holds_part()) {  // this rank's part: the sums over all ranks
+    const Ranks& R = sim.ranks();
+    R.sum(kinetic);
+    R.sum(potential);
+    R.sum(mass);
+    std::array<std::uint64_t, 2> counts{e.fluid, e.boundary};
+    R.sum(counts);
+    e.fluid = counts[0];
+    e.boundary = counts[1];
+    e.max_speed = R.max(e.max_speed);
+  }
+  e.kinetic = kinetic.value();
+  e.potential = potential.value();
+  e.mass = mass.value();
   return e;
 }
 

@@ -63,7 +63,7 @@ struct Instability {
 };
 
 // Fluid totals for the series, the summary and the energy health check;
-// serial sums in particle order, so reproducible.
+// exact sums (ExactSum), so reproducible.
 struct FluidTotals {
   double kinetic = 0, potential = 0, mass = 0, max_speed = 0;
   std::size_t fluid = 0, boundary = 0;
@@ -123,6 +123,30 @@ class Simulation {
   // (the default splits every pass by the blocks' cost): to measure what
   // the rebalancing gains. The bits are the same either way.
   void freeze_rank_split(bool frozen) { frozen_split_ = frozen; }
+
+  // Stage 2 of several ranks, domain decomposition (docs/mpi.md): from here
+  // on this rank holds only the particles of its slab of cell columns along
+  // x (the slabs balanced by cost at every pass, so they follow the water),
+  // and for each neighbour pass a halo of the other ranks' particles within
+  // reach of its own. Within a cell the store is ordered by id, so every
+  // neighbour sum, and every result, has the bits of the run on one rank.
+  // Throws std::invalid_argument for a case it does not cover yet
+  // (floating bodies, particle shifting). Works on one rank too (one slab).
+  void decompose();
+  bool decomposed() const { return decomposed_; }
+  // Whether particles() is this rank's part only (decomposed, not assembled).
+  bool holds_part() const { return decomposed_ && !whole_; }
+  // Decomposed: the whole store on every rank, in the order one rank holds
+  // it, for output and checkpoints (a collective call); disperse() goes back
+  // to this rank's part, which the whole store's use left as it was.
+  void assemble();
+  void disperse();
+  // Rank r holds cell columns [slabs()[r], slabs()[r + 1]) (decomposed).
+  const std::vector<std::int64_t>& slabs() const { return slab_; }
+  // Halo particles a rank received for the last pass (decomposed).
+  std::size_t last_halo_count() const { return halo_count_; }
+  // Particles that moved into or out of this rank's slab so far (decomposed).
+  std::size_t migrated_count() const { return migrated_; }
   // Brings the pressure field up to date with the densities (for output).
   void refresh_pressure();
 
@@ -210,11 +234,11 @@ class Simulation {
 
   // Several ranks: this rank's share of the rate pass's blocks (balanced by
   // their cost) into rate_params_, before the pass; after it, every rank's
-  // rates and limits gathered, the heat summed in block order.
+  // rates and limits gathered, the heat summed exactly.
   Ranks ranks_ = Ranks::world();
   std::vector<IndexRange> rank_blocks_;
   std::vector<std::size_t> block_cost_;
-  std::vector<Real> block_heat_;
+  ExactSum pass_heat_;          // this rank's part of the pass's heat
   std::vector<Real> exchange_;  // the all-gather's buffer
   double exchange_seconds_ = 0;
   double split_seconds_ = 0;
@@ -223,6 +247,27 @@ class Simulation {
   bool frozen_split_ = false;
   void split_rate_pass();
   void share_rates(RateLimits& l);
+
+  // Decomposition (decompose()): keys_ gives each particle of the part its
+  // place in the order one rank holds the store (after a sort: cell, then
+  // id; after keep_own_part(): the whole store's index).
+  bool decomposed_ = false, whole_ = false;
+  std::unique_ptr<Particles<Dim>> part_;  // this rank's part while assembled
+  std::vector<std::uint64_t> keys_;
+  std::vector<std::int64_t> slab_;
+  std::int64_t halo_columns_ = 0;
+  std::vector<std::uint8_t> halo_;  // per particle of a pass: a neighbour only
+  std::size_t halo_count_ = 0, migrated_ = 0;
+  std::int64_t column_of(std::size_t i) const;
+  int owner_of(std::int64_t column) const;
+  void rebalance(bool reduce);
+  void keep_own_part();
+  void redistribute();
+  void drop_halo();
+  // check_health's work; scan_only: only whether anything is to be removed
+  // or unhealthy here (into trouble), nothing changed.
+  std::optional<Instability> check_health_impl(bool scan_only, bool& trouble);
+  bool energy_gain_exceeded() const;
 
   std::vector<std::uint32_t> perm_, cell_scratch_;
   std::optional<KernelCorrection<Dim>> kgc_;  // when physics.kernel_correction

@@ -1,0 +1,244 @@
+// Stage 2 of several ranks: domain decomposition (Simulation::decompose(),
+// docs/mpi.md).
+//
+// Space is cut into slabs of whole cell columns along x (the dam break's
+// direction of travel), one a rank, balanced by the cost of their particles
+// (a fluid particle 8, a wall particle 1) at every pass. Before each
+// neighbour pass a rank sends the particles that crossed into another's
+// slab (migration) and then copies of its particles within halo_columns_ of
+// another's slab (the halo); after the pass the halo goes. The halo is whole
+// cells, every particle of the columns a pass reads, so each cell's run in
+// the sorted store (by cell, then id) is the one-rank run: the same
+// candidates in the same order, the same sums.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <numeric>
+#include <stdexcept>
+
+#include "damsph/solver/simulation.hpp"
+
+namespace damsph {
+
+template <int Dim>
+std::int64_t Simulation<Dim>::column_of(std::size_t i) const {
+  return cells_.cell_coord(P_->x[0][i], 0);
+}
+
+template <int Dim>
+int Simulation<Dim>::owner_of(std::int64_t column) const {
+  const auto it = std::upper_bound(slab_.begin(), slab_.end(), column);
+  return static_cast<int>(it - slab_.begin()) - 1;
+}
+
+template <int Dim>
+void Simulation<Dim>::decompose() {
+  if (decomposed_) return;
+  if (!floating_.empty())
+    throw std::invalid_argument(
+        "--decomposition space does not cover floating obstacles yet (their loads are summed over the whole "
+        "store); run without it");
+  if (cfg_.physics.shifting.model != ShiftingKind::None)
+    throw std::invalid_argument(
+        "--decomposition space does not cover physics.shifting yet (it searches neighbours after the step, "
+        "without a halo); run without it");
+  // How far a pass reads: a query spans split() cells each way; the passes
+  // before the rates (mDBC's ghost nodes, the kernel correction, the SPS
+  // stresses) give each neighbour values from its own neighbours, one more
+  // query, and a ghost node lies up to its offset from its wall particle.
+  const auto& walls = rate_params_.walls;
+  const bool chained = walls.kind == WallTreatment::Mdbc || kgc_.has_value() ||
+                       std::holds_alternative<LaminarSps>(viscosity_);
+  Real ghost = 0;
+  if (P_->has_ghosts())
+    for (std::size_t i = 0; i < P_->size(); ++i) {
+      Real g2 = 0;
+      for (int d = 0; d < Dim; ++d) g2 += P_->ghost[d][i] * P_->ghost[d][i];
+      ghost = std::max(ghost, std::sqrt(g2));
+    }
+  halo_columns_ = cells_.split() * (chained ? 2 : 1) +
+                  (chained ? static_cast<std::int64_t>(std::ceil(ghost / cells_.cell_width())) : 0);
+  decomposed_ = true;
+  keep_own_part();
+}
+
+// Slab r: columns [slab_[r], slab_[r + 1]), split by the particles' cost
+// (integers: every rank gets the same slabs). reduce: this rank holds its
+// part only, so the columns' costs are summed over the ranks.
+template <int Dim>
+void Simulation<Dim>::rebalance(bool reduce) {
+  if (frozen_split_ && !slab_.empty()) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto columns = static_cast<std::size_t>(cells_.cells_along(0));
+  std::vector<std::uint64_t> cost(columns, 0);
+  for (std::size_t i = 0; i < P_->size(); ++i)
+    cost[static_cast<std::size_t>(column_of(i))] += P_->is_fluid(i) ? 8 : 1;
+  if (reduce) ranks_.sum(cost);
+  const std::vector<std::size_t> weights(cost.begin(), cost.end());
+  const auto parts = split_balanced(weights, ranks_.size);
+  slab_.resize(parts.size() + 1);
+  for (std::size_t r = 0; r < parts.size(); ++r) slab_[r] = static_cast<std::int64_t>(parts[r].lo);
+  slab_.back() = static_cast<std::int64_t>(columns);
+  split_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// From the whole store (set-up, a checkpoint read, a health check on the
+// whole): this rank keeps the particles of its slab, keyed by their place.
+template <int Dim>
+void Simulation<Dim>::keep_own_part() {
+  auto& P = *P_;
+  rebalance(false);
+  std::vector<std::uint32_t> keep;
+  for (std::size_t i = 0; i < P.size(); ++i)
+    if (owner_of(column_of(i)) == ranks_.rank) keep.push_back(static_cast<std::uint32_t>(i));
+  keys_.assign(keep.begin(), keep.end());
+  P.registry.compact(keep);
+  cells_match_store_ = false;
+  sample_cells_.reset();
+}
+
+namespace {
+// Appends the particles of the exchange's buffer to the store, each rank's
+// part (packed array by array) on its own.
+template <int Dim>
+std::size_t append(Particles<Dim>& P, std::span<const std::byte> in, std::span<const IndexRange> parts) {
+  const std::size_t rec = P.registry.record_bytes(), n0 = P.size(), count = in.size() / rec;
+  P.resize(n0 + count);
+  std::vector<std::uint32_t> dest(count);
+  std::iota(dest.begin(), dest.end(), static_cast<std::uint32_t>(n0));
+  std::size_t first = 0;
+  for (const auto& part : parts) {
+    const std::size_t k = part.size() / rec;
+    P.registry.unpack(in.subspan(part.lo, part.size()), std::span(dest).subspan(first, k));
+    first += k;
+  }
+  return count;
+}
+}  // namespace
+
+template <int Dim>
+void Simulation<Dim>::redistribute() {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto& P = *P_;
+  const auto ranks = static_cast<std::size_t>(ranks_.size);
+  const auto me = static_cast<std::size_t>(ranks_.rank);
+  rebalance(true);
+  // Migration: each particle to the rank whose slab it is in now.
+  std::vector<std::vector<std::uint32_t>> to(ranks);
+  std::vector<std::uint32_t> stay;
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const auto r = static_cast<std::size_t>(owner_of(column_of(i)));
+    (r == me ? stay : to[r]).push_back(static_cast<std::uint32_t>(i));
+  }
+  std::vector<std::vector<std::byte>> send(ranks);
+  for (std::size_t r = 0; r < ranks; ++r) P.registry.pack(to[r], send[r]);
+  std::vector<IndexRange> parts;
+  auto got = ranks_.exchange(send, parts);
+  migrated_ += P.size() - stay.size();
+  if (stay.size() != P.size()) P.registry.compact(stay);
+  migrated_ += append(P, got, parts);
+  // The halo: copies of the particles within halo_columns_ of another
+  // rank's slab, for its passes.
+  for (std::size_t q = 0; q < ranks; ++q) {
+    to[q].clear();
+    send[q].clear();
+    const std::int64_t lo = slab_[q], hi = slab_[q + 1];
+    if (q == me || lo == hi) continue;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+      const std::int64_t c = column_of(i);
+      if ((c >= lo - halo_columns_ && c < lo) || (c >= hi && c < hi + halo_columns_))
+        to[q].push_back(static_cast<std::uint32_t>(i));
+    }
+    P.registry.pack(to[q], send[q]);
+  }
+  got = ranks_.exchange(send, parts);
+  halo_count_ = append(P, got, parts);
+  exchange_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <int Dim>
+void Simulation<Dim>::drop_halo() {
+  std::vector<std::uint32_t> keep;
+  keep.reserve(P_->size());
+  for (std::size_t i = 0; i < P_->size(); ++i)
+    if (halo_[i] == 0) keep.push_back(static_cast<std::uint32_t>(i));
+  if (keep.size() != P_->size()) {
+    for (std::size_t k = 0; k < keep.size(); ++k) keys_[k] = keys_[keep[k]];
+    keys_.resize(keep.size());
+    P_->registry.compact(keep);
+  }
+  cells_match_store_ = false;
+}
+
+// Every rank's part with its keys, gathered, each particle put at its key's
+// place: the store one rank holds, field for field.
+template <int Dim>
+void Simulation<Dim>::assemble() {
+  if (!holds_part()) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto& P = *P_;
+  const std::size_t n = P.size(), rec = P.registry.record_bytes();
+  std::vector<std::byte> mine(n * sizeof(std::uint64_t));
+  std::memcpy(mine.data(), keys_.data(), mine.size());
+  std::vector<std::uint32_t> all(n);
+  std::iota(all.begin(), all.end(), 0u);
+  P.registry.pack(all, mine);
+  std::vector<IndexRange> parts;
+  const auto got = ranks_.allgather(mine, parts);
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> order;  // key, arrival
+  std::vector<std::size_t> count(parts.size());
+  for (std::size_t r = 0; r < parts.size(); ++r) {
+    count[r] = parts[r].size() / (sizeof(std::uint64_t) + rec);
+    for (std::size_t k = 0; k < count[r]; ++k) {
+      std::uint64_t key = 0;
+      std::memcpy(&key, got.data() + parts[r].lo + k * sizeof(std::uint64_t), sizeof key);
+      order.emplace_back(key, static_cast<std::uint32_t>(order.size()));
+    }
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<std::uint32_t> dest(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) dest[order[k].second] = static_cast<std::uint32_t>(k);
+  auto whole = std::make_unique<Particles<Dim>>();
+  whole->same_fields_as(P);
+  whole->resize(order.size());
+  std::size_t first = 0;
+  for (std::size_t r = 0; r < parts.size(); ++r) {
+    const std::size_t at = parts[r].lo + count[r] * sizeof(std::uint64_t);
+    whole->registry.unpack(std::span(got).subspan(at, count[r] * rec),
+                           std::span(dest).subspan(first, count[r]));
+    first += count[r];
+  }
+  part_ = std::move(P_);
+  P_ = std::move(whole);
+  whole_ = true;
+  cells_match_store_ = false;
+  sample_cells_.reset();
+  exchange_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <int Dim>
+void Simulation<Dim>::disperse() {
+  if (!whole_) return;
+  P_ = std::move(part_);
+  whole_ = false;
+  cells_match_store_ = false;
+  sample_cells_.reset();
+}
+
+#define DAMSPH_DECOMPOSITION(D)                                           \
+  template std::int64_t Simulation<D>::column_of(std::size_t) const;     \
+  template int Simulation<D>::owner_of(std::int64_t) const;              \
+  template void Simulation<D>::decompose();                              \
+  template void Simulation<D>::rebalance(bool);                          \
+  template void Simulation<D>::keep_own_part();                          \
+  template void Simulation<D>::redistribute();                           \
+  template void Simulation<D>::drop_halo();                              \
+  template void Simulation<D>::assemble();                               \
+  template void Simulation<D>::disperse();
+DAMSPH_DECOMPOSITION(2)
+DAMSPH_DECOMPOSITION(3)
+
+}  // namespace damsph
