@@ -9,7 +9,8 @@
 # Printed per repeat and case: the ratio of 2 ranks' speed to 2 threads',
 # over the whole run (summary.json particle_force_evaluations_per_second:
 # start-up, MPI's included) and over the steps alone (step_seconds: what a
-# long run sees), then the medians. CASES picks a subset.
+# long run sees), then the medians. CASES picks a subset; DECOMPOSITION=space
+# runs the ranks decomposed (each its slab and a halo) instead of replicated.
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -29,8 +30,9 @@ run_one() {
   local ranks="$1" threads="$2" c="$3" out="$work/run"
   rm -rf "$out"
   local launch=("${mpi[@]}" -np "$ranks")
-  [ "$ranks" -eq 1 ] && launch=()  # the plain run: no mpirun
-  "${launch[@]}" "$bin" run "$here/cases/$c.toml" --out "$out" --threads "$threads" --quiet \
+  local extra=(--decomposition "${DECOMPOSITION:-replicated}")
+  [ "$ranks" -eq 1 ] && launch=() && extra=()  # the plain run: no mpirun
+  "${launch[@]}" "$bin" run "$here/cases/$c.toml" --out "$out" --threads "$threads" --quiet "${extra[@]}" \
     --set time.end=1 --set time.max_steps="${STEPS:-${steps[$c]:-50}}" --set output.frames=false >/dev/null \
     2>"$work/err" || { cat "$work/err" >&2; return 1; }
   python3 - "$out/summary.json" <<'PY'

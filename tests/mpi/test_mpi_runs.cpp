@@ -295,17 +295,24 @@ TEST(MpiDecomposed, StoppedOnTwoRanksResumedOnThreeSameBits) {
   fs::remove_all(dir);
 }
 
+// A floating body: its load is summed exactly over the ranks' wall
+// particles (each with its fluid neighbours from the halo) every step.
+TEST(MpiDecomposed, FloatingBody2dSameBitsOn2And3Ranks) {
+  SKIP_WITHOUT_MPI();
+  expect_rank_counts_agree("mpi_dd_float", gate_case(true, "dynamic"), {2, 3}, 15, " --set particles.dx=0.005",
+                           " --decomposition space");
+}
+
 // What it does not cover yet is refused with the reason, exit 2, nothing
 // written.
-TEST(MpiDecomposed, RefusesFloatingBodiesWithTheReason) {
+TEST(MpiDecomposed, RefusesShiftingWithTheReason) {
   SKIP_WITHOUT_MPI();
-  const auto dir = damsph::test::temp_dir("mpi_dd_float");
-  const auto file = damsph::test::write_text(dir / "case.toml", gate_case(true, "dynamic"));
-  const auto res =
-      sh("$M -np 2 $D run " + file.string() + " --out " + (dir / "out").string() + " --quiet --decomposition space");
+  const auto dir = damsph::test::temp_dir("mpi_dd_shift");
+  const auto file = damsph::test::write_text(dir / "case.toml", gate_case(false, "dynamic"));
+  const auto res = sh("$M -np 2 $D run " + file.string() + " --out " + (dir / "out").string() +
+                      " --quiet --decomposition space --set physics.shifting=fickian");
   EXPECT_EQ(res.code, 2) << res.output;
-  EXPECT_NE(res.output.find("--decomposition space does not cover floating obstacles"), std::string::npos)
-      << res.output;
+  EXPECT_NE(res.output.find("--decomposition space does not cover physics.shifting"), std::string::npos) << res.output;
   EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
   fs::remove_all(dir);
 }

@@ -38,8 +38,8 @@ class ExactSum {
     const auto k = static_cast<std::size_t>(shift >> 5);
     // mant 2^r (r < 32, under 2^85) as three 32-bit limbs, in 64-bit steps.
     const int r = shift & 31;
-    const std::uint64_t a = (mant & 0xffffffffu) << r;             // < 2^64
-    const std::uint64_t b = ((mant >> 32) << r) + (a >> 32);        // < 2^53
+    const std::uint64_t a = (mant & 0xffffffffu) << r;        // < 2^64
+    const std::uint64_t b = ((mant >> 32) << r) + (a >> 32);  // < 2^53
     const auto p0 = static_cast<std::int64_t>(a & 0xffffffffu);
     const auto p1 = static_cast<std::int64_t>(b & 0xffffffffu);
     const auto p2 = static_cast<std::int64_t>(b >> 32);

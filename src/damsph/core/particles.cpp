@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstring>
 #include <functional>
+#include <stdexcept>
 
 #include "damsph/core/check.hpp"
 
@@ -190,6 +191,18 @@ void each_array(Fields& fields, F&& f) {
 }
 }  // namespace
 
+// f(an element of `size` bytes), so the copies of an array's elements are
+// fixed-size moves (a memcpy call per element is several times slower).
+template <class F>
+void with_element(std::size_t size, F&& f) {
+  switch (size) {
+    case 8: return f(std::uint64_t{});
+    case 4: return f(std::uint32_t{});
+    case 1: return f(std::uint8_t{});
+    default: throw std::logic_error("particle arrays hold 1, 4 or 8-byte values");
+  }
+}
+
 std::size_t FieldRegistry::record_bytes() const {
   std::size_t b = 0;
   each_array(fields_, [&](const std::byte*, std::size_t size, std::size_t) { b += size; });
@@ -200,10 +213,13 @@ void FieldRegistry::pack(std::span<const std::uint32_t> which, std::vector<std::
   std::size_t at = out.size();
   out.resize(at + which.size() * record_bytes());
   each_array(fields_, [&](const std::byte* data, std::size_t size, std::size_t) {
-    for (const std::uint32_t i : which) {
-      std::memcpy(out.data() + at, data + i * size, size);
-      at += size;
-    }
+    with_element(size, [&](auto t) {
+      constexpr std::size_t z = sizeof(t);
+      for (const std::uint32_t i : which) {
+        std::memcpy(out.data() + at, data + i * z, z);
+        at += z;
+      }
+    });
   });
 }
 
@@ -211,11 +227,14 @@ void FieldRegistry::unpack(std::span<const std::byte> in, std::span<const std::u
   DAMSPH_CHECK(in.size() == dest.size() * record_bytes(), "unpack: the buffer is not whole particles");
   std::size_t at = 0;
   each_array(fields_, [&](std::byte* data, std::size_t size, std::size_t n) {
-    for (const std::uint32_t i : dest) {
-      DAMSPH_CHECK(i < n, "unpack: index past the store");
-      std::memcpy(data + i * size, in.data() + at, size);
-      at += size;
-    }
+    with_element(size, [&](auto t) {
+      constexpr std::size_t z = sizeof(t);
+      for (const std::uint32_t i : dest) {
+        DAMSPH_CHECK(i < n, "unpack: index past the store");
+        std::memcpy(data + i * z, in.data() + at, z);
+        at += z;
+      }
+    });
   });
 }
 
@@ -223,8 +242,10 @@ void FieldRegistry::compact(std::span<const std::uint32_t> keep) {
   for (std::size_t k = 1; k < keep.size(); ++k) DAMSPH_CHECK(keep[k - 1] < keep[k], "compact: keep not increasing");
   // keep[k] >= k: moving forward never overwrites a value still to be read.
   each_array(fields_, [&](std::byte* data, std::size_t size, std::size_t) {
-    for (std::size_t k = 0; k < keep.size(); ++k)
-      if (keep[k] != k) std::memcpy(data + k * size, data + keep[k] * size, size);
+    with_element(size, [&](auto t) {
+      constexpr std::size_t z = sizeof(t);  // a fixed-size memcpy: one move, no aliasing question
+      for (std::size_t k = 0; k < keep.size(); ++k) std::memcpy(data + k * z, data + keep[k] * z, z);
+    });
   });
   resize(keep.size());
 }

@@ -130,11 +130,20 @@ Real Ranks::max(Real x) const {
   return out;
 }
 
-void Ranks::sum(ExactSum& s) const {
-  if (size == 1) return;
-  const auto l = s.normalized_limbs();
-  static_assert(sizeof(long long) == sizeof(std::int64_t));
-  MPI_Allreduce(MPI_IN_PLACE, l.data(), static_cast<int>(l.size()), MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+void Ranks::min(std::span<Real> x) const {
+  if (size == 1 || x.empty()) return;
+  MPI_Allreduce(MPI_IN_PLACE, x.data(), static_cast<int>(x.size()), MPI_DOUBLE, MPI_MIN, MPI_COMM_WORLD);
+}
+
+void Ranks::sum(std::span<ExactSum> s) const {
+  if (size == 1 || s.empty()) return;
+  std::vector<std::int64_t> limbs;
+  for (auto& x : s)
+    for (const std::int64_t v : x.normalized_limbs()) limbs.push_back(v);
+  MPI_Allreduce(MPI_IN_PLACE, limbs.data(), static_cast<int>(limbs.size()), MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+  std::size_t k = 0;
+  for (auto& x : s)
+    for (std::int64_t& v : x.normalized_limbs()) v = limbs[k++];
 }
 
 void Ranks::sum(std::span<std::uint64_t> values) const {
@@ -225,7 +234,8 @@ Ranks Ranks::world() { return {}; }
 void Ranks::allgather(std::span<Real>, std::span<const IndexRange>) const {}
 Real Ranks::min(Real x) const { return x; }
 Real Ranks::max(Real x) const { return x; }
-void Ranks::sum(ExactSum&) const {}
+void Ranks::min(std::span<Real>) const {}
+void Ranks::sum(std::span<ExactSum>) const {}
 void Ranks::sum(std::span<std::uint64_t>) const {}
 std::vector<std::byte> Ranks::exchange(const std::vector<std::vector<std::byte>>& send,
                                        std::vector<IndexRange>& parts) const {

@@ -61,11 +61,15 @@ struct Ranks {
   // Every rank holds its own part of `data`, parts[rank] (one range per
   // rank, contiguous and in order); afterwards every rank holds all of it.
   void allgather(std::span<Real> data, std::span<const IndexRange> parts) const;
-  // The minimum and maximum over the ranks (exact: no rounding).
+  // The minimum and maximum over the ranks (exact: no rounding); min of a
+  // span: element by element, in one all-reduce.
   Real min(Real x) const;
   Real max(Real x) const;
-  // The exact sum over the ranks of each rank's partial sum, on every rank.
-  void sum(ExactSum& s) const;
+  void min(std::span<Real> x) const;
+  // The exact sums over the ranks of each rank's partial sums, on every
+  // rank (all of them in one all-reduce).
+  void sum(ExactSum& s) const { sum(std::span<ExactSum>(&s, 1)); }
+  void sum(std::span<ExactSum> s) const;
   // Element by element integer sums over the ranks, on every rank.
   void sum(std::span<std::uint64_t> values) const;
   // Bytes to every rank: send[r] goes to rank r; returns what each rank

@@ -37,10 +37,6 @@ int Simulation<Dim>::owner_of(std::int64_t column) const {
 template <int Dim>
 void Simulation<Dim>::decompose() {
   if (decomposed_) return;
-  if (!floating_.empty())
-    throw std::invalid_argument(
-        "--decomposition space does not cover floating obstacles yet (their loads are summed over the whole "
-        "store); run without it");
   if (cfg_.physics.shifting.model != ShiftingKind::None)
     throw std::invalid_argument(
         "--decomposition space does not cover physics.shifting yet (it searches neighbours after the step, "
@@ -50,8 +46,8 @@ void Simulation<Dim>::decompose() {
   // stresses) give each neighbour values from its own neighbours, one more
   // query, and a ghost node lies up to its offset from its wall particle.
   const auto& walls = rate_params_.walls;
-  const bool chained = walls.kind == WallTreatment::Mdbc || kgc_.has_value() ||
-                       std::holds_alternative<LaminarSps>(viscosity_);
+  const bool chained =
+      walls.kind == WallTreatment::Mdbc || kgc_.has_value() || std::holds_alternative<LaminarSps>(viscosity_);
   Real ghost = 0;
   if (P_->has_ghosts())
     for (std::size_t i = 0; i < P_->size(); ++i) {
@@ -65,17 +61,19 @@ void Simulation<Dim>::decompose() {
   keep_own_part();
 }
 
-// Slab r: columns [slab_[r], slab_[r + 1]), split by the particles' cost
-// (integers: every rank gets the same slabs). reduce: this rank holds its
-// part only, so the columns' costs are summed over the ranks.
+// Each particle's column into columns_, then slab r: columns [slab_[r],
+// slab_[r + 1]), split by the particles' cost (integers: every rank gets the
+// same slabs). reduce: this rank holds its part only, so the columns' costs
+// are summed over the ranks.
 template <int Dim>
 void Simulation<Dim>::rebalance(bool reduce) {
+  columns_.resize(P_->size());
+  for (std::size_t i = 0; i < P_->size(); ++i) columns_[i] = column_of(i);
   if (frozen_split_ && !slab_.empty()) return;
   const auto t0 = std::chrono::steady_clock::now();
   const auto columns = static_cast<std::size_t>(cells_.cells_along(0));
   std::vector<std::uint64_t> cost(columns, 0);
-  for (std::size_t i = 0; i < P_->size(); ++i)
-    cost[static_cast<std::size_t>(column_of(i))] += P_->is_fluid(i) ? 8 : 1;
+  for (std::size_t i = 0; i < P_->size(); ++i) cost[static_cast<std::size_t>(columns_[i])] += P_->is_fluid(i) ? 8 : 1;
   if (reduce) ranks_.sum(cost);
   const std::vector<std::size_t> weights(cost.begin(), cost.end());
   const auto parts = split_balanced(weights, ranks_.size);
@@ -93,7 +91,7 @@ void Simulation<Dim>::keep_own_part() {
   rebalance(false);
   std::vector<std::uint32_t> keep;
   for (std::size_t i = 0; i < P.size(); ++i)
-    if (owner_of(column_of(i)) == ranks_.rank) keep.push_back(static_cast<std::uint32_t>(i));
+    if (owner_of(columns_[i]) == ranks_.rank) keep.push_back(static_cast<std::uint32_t>(i));
   keys_.assign(keep.begin(), keep.end());
   P.registry.compact(keep);
   cells_match_store_ = false;
@@ -129,9 +127,15 @@ void Simulation<Dim>::redistribute() {
   // Migration: each particle to the rank whose slab it is in now.
   std::vector<std::vector<std::uint32_t>> to(ranks);
   std::vector<std::uint32_t> stay;
+  std::vector<std::int64_t> columns;  // of the particles that stay, then of those that arrive
   for (std::size_t i = 0; i < P.size(); ++i) {
-    const auto r = static_cast<std::size_t>(owner_of(column_of(i)));
-    (r == me ? stay : to[r]).push_back(static_cast<std::uint32_t>(i));
+    const auto r = static_cast<std::size_t>(owner_of(columns_[i]));
+    if (r == me) {
+      stay.push_back(static_cast<std::uint32_t>(i));
+      columns.push_back(columns_[i]);
+    } else {
+      to[r].push_back(static_cast<std::uint32_t>(i));
+    }
   }
   std::vector<std::vector<std::byte>> send(ranks);
   for (std::size_t r = 0; r < ranks; ++r) P.registry.pack(to[r], send[r]);
@@ -139,21 +143,27 @@ void Simulation<Dim>::redistribute() {
   auto got = ranks_.exchange(send, parts);
   migrated_ += P.size() - stay.size();
   if (stay.size() != P.size()) P.registry.compact(stay);
-  migrated_ += append(P, got, parts);
+  const std::size_t arrived = append(P, got, parts);
+  migrated_ += arrived;
+  for (std::size_t i = P.size() - arrived; i < P.size(); ++i) columns.push_back(column_of(i));
   // The halo: copies of the particles within halo_columns_ of another
-  // rank's slab, for its passes.
+  // rank's slab, for its passes. Only the columns that near: a slab's own
+  // particles lie in [slab_[me], slab_[me + 1]).
   for (std::size_t q = 0; q < ranks; ++q) {
     to[q].clear();
     send[q].clear();
-    const std::int64_t lo = slab_[q], hi = slab_[q + 1];
-    if (q == me || lo == hi) continue;
-    for (std::size_t i = 0; i < P.size(); ++i) {
-      const std::int64_t c = column_of(i);
-      if ((c >= lo - halo_columns_ && c < lo) || (c >= hi && c < hi + halo_columns_))
+  }
+  const std::int64_t my_lo = slab_[me], my_hi = slab_[me + 1];
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    const std::int64_t c = columns[i];
+    if (c - my_lo >= halo_columns_ && my_hi - 1 - c >= halo_columns_) continue;  // inside, far from the faces
+    for (std::size_t q = 0; q < ranks; ++q) {
+      const std::int64_t lo = slab_[q], hi = slab_[q + 1];
+      if (q != me && lo != hi && ((c >= lo - halo_columns_ && c < lo) || (c >= hi && c < hi + halo_columns_)))
         to[q].push_back(static_cast<std::uint32_t>(i));
     }
-    P.registry.pack(to[q], send[q]);
   }
+  for (std::size_t q = 0; q < ranks; ++q) P.registry.pack(to[q], send[q]);
   got = ranks_.exchange(send, parts);
   halo_count_ = append(P, got, parts);
   exchange_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -207,8 +217,7 @@ void Simulation<Dim>::assemble() {
   std::size_t first = 0;
   for (std::size_t r = 0; r < parts.size(); ++r) {
     const std::size_t at = parts[r].lo + count[r] * sizeof(std::uint64_t);
-    whole->registry.unpack(std::span(got).subspan(at, count[r] * rec),
-                           std::span(dest).subspan(first, count[r]));
+    whole->registry.unpack(std::span(got).subspan(at, count[r] * rec), std::span(dest).subspan(first, count[r]));
     first += count[r];
   }
   part_ = std::move(P_);
@@ -228,15 +237,15 @@ void Simulation<Dim>::disperse() {
   sample_cells_.reset();
 }
 
-#define DAMSPH_DECOMPOSITION(D)                                           \
-  template std::int64_t Simulation<D>::column_of(std::size_t) const;     \
-  template int Simulation<D>::owner_of(std::int64_t) const;              \
-  template void Simulation<D>::decompose();                              \
-  template void Simulation<D>::rebalance(bool);                          \
-  template void Simulation<D>::keep_own_part();                          \
-  template void Simulation<D>::redistribute();                           \
-  template void Simulation<D>::drop_halo();                              \
-  template void Simulation<D>::assemble();                               \
+#define DAMSPH_DECOMPOSITION(D)                                      \
+  template std::int64_t Simulation<D>::column_of(std::size_t) const; \
+  template int Simulation<D>::owner_of(std::int64_t) const;          \
+  template void Simulation<D>::decompose();                          \
+  template void Simulation<D>::rebalance(bool);                      \
+  template void Simulation<D>::keep_own_part();                      \
+  template void Simulation<D>::redistribute();                       \
+  template void Simulation<D>::drop_halo();                          \
+  template void Simulation<D>::assemble();                           \
   template void Simulation<D>::disperse();
 DAMSPH_DECOMPOSITION(2)
 DAMSPH_DECOMPOSITION(3)

@@ -190,18 +190,21 @@ RateLimits Simulation<Dim>::evaluate_rates(bool keep_step_state) {
       [&](const auto& kernel) { return evaluate_rates_with(kernel, *P_, cells_, viscosity_, diffusion_, in); },
       kernel_);
   if (decomposed_) {
+    // Two all-reduces: the limits and the slowest pass (as a minimum of its
+    // negative), then the exact sums of the heat and the pass times.
     const auto t0 = std::chrono::steady_clock::now();
     const double pass = std::chrono::duration<double>(t0 - pass_start_).count();
-    ExactSum passes;
-    passes.add(pass);
-    ranks_.sum(passes);
-    pass_max_seconds_ += ranks_.max(pass);
-    pass_mean_seconds_ += passes.value() / ranks_.size;
-    l.dt_force = ranks_.min(l.dt_force);
-    l.dt_cv = ranks_.min(l.dt_cv);
-    ranks_.sum(pass_heat_);
-    l.thermal_rate = pass_heat_.value();
-    drop_halo();
+    std::array<Real, 3> least{l.dt_force, l.dt_cv, -pass};
+    ranks_.min(least);
+    std::array<ExactSum, 2> sums{pass_heat_, {}};
+    sums[1].add(pass);
+    ranks_.sum(sums);
+    l.dt_force = least[0];
+    l.dt_cv = least[1];
+    pass_max_seconds_ -= least[2];
+    pass_mean_seconds_ += sums[1].value() / ranks_.size;
+    l.thermal_rate = sums[0].value();
+    if (!hold_halo_) drop_halo();
     exchange_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   } else if (ranks_.size > 1) {
     share_rates(l);
@@ -313,8 +316,10 @@ template <int Dim>
 std::vector<std::uint32_t> Simulation<Dim>::wall_particles(const std::vector<std::uint8_t>* bodies) const {
   const auto& P = *P_;
   std::vector<std::uint32_t> t;
+  const bool part = holds_part() && halo_.size() == P.size();  // the halo held: another rank's
   for (std::size_t i = 0; i < P.size(); ++i)
-    if (!P.is_fluid(i) && (!bodies || (*bodies)[P.body[i]])) t.push_back(static_cast<std::uint32_t>(i));
+    if (!P.is_fluid(i) && (!bodies || (*bodies)[P.body[i]]) && !(part && halo_[i] != 0))
+      t.push_back(static_cast<std::uint32_t>(i));
   return t;
 }
 
@@ -405,6 +410,9 @@ std::vector<BodyLoad> Simulation<Dim>::sum_loads(std::span<const std::uint32_t> 
     if constexpr (Dim == 3) o[1] = v[1];
     return o;
   };
+  // Exact sums (force, then moment components): the same bits in any
+  // order, on any rank count.
+  std::vector<ExactSum> sums(6 * loads.size());
   for (std::size_t t = 0; t < targets.size(); ++t) {
     const std::size_t i = targets[t];
     if (P.body[i] < 1) continue;
@@ -412,12 +420,19 @@ std::vector<BodyLoad> Simulation<Dim>::sum_loads(std::span<const std::uint32_t> 
     Vec<Dim> r;
     for (int d = 0; d < Dim; ++d) r[d] = P.x[d][i] - ref[k][d];
     const auto F = to3(f[t]), R = to3(r);
-    auto& L = loads[k];
-    for (std::size_t d = 0; d < 3; ++d) L.force[d] += F[d];
-    L.moment[0] += R[1] * F[2] - R[2] * F[1];
-    L.moment[1] += R[2] * F[0] - R[0] * F[2];
-    L.moment[2] += R[0] * F[1] - R[1] * F[0];
+    ExactSum* L = &sums[6 * k];
+    for (std::size_t d = 0; d < 3; ++d) L[d].add(F[d]);
+    L[3].add(R[1] * F[2] - R[2] * F[1]);
+    L[4].add(R[2] * F[0] - R[0] * F[2]);
+    L[5].add(R[0] * F[1] - R[1] * F[0]);
   }
+  if (holds_part())  // this rank's particles: the sums over all ranks
+    ranks_.sum(sums);
+  for (std::size_t b = 0; b < loads.size(); ++b)
+    for (std::size_t d = 0; d < 3; ++d) {
+      loads[b].force[d] = sums[6 * b + d].value();
+      loads[b].moment[d] = sums[6 * b + d + 3].value();
+    }
   return loads;
 }
 
@@ -553,10 +568,16 @@ StepInfo Simulation<Dim>::step() {
   std::visit(
       [&](auto& integ) {
         using I = std::decay_t<decltype(integ)>;
-        // Floating bodies need the fluid's load at the step's start.
+        // Floating bodies need the fluid's load at the step's start
+        // (decomposed: with the pass's halo, the fluid around their walls).
+        hold_halo_ = !floating_.empty();
         if (I::fresh_rates || !rates_valid_ || !floating_.empty()) last_limits_ = evaluate_rates(I::keeps_history);
+        hold_halo_ = false;
         info.dt = choose_dt(last_limits_, info.limit);
-        if (!floating_.empty()) advance_floating(info.dt);
+        if (!floating_.empty()) {
+          advance_floating(info.dt);
+          if (decomposed_) drop_halo();
+        }
         // Moving walls take their mid-step place and velocity for the whole step.
         if (moving_bodies_) move_bodies(time_ + 0.5 * info.dt);
         integ.step(*P_, info.dt, [&] { last_limits_ = evaluate_rates(true); });
@@ -745,7 +766,10 @@ std::optional<Instability> Simulation<Dim>::check_health_impl(bool scan_only, bo
   auto& P = *P_;
   const std::size_t n = P.size();
   const auto fluid = static_cast<std::uint8_t>(Kind::Fluid);
-  if (auto bad = floating_health(floating_, cfg_, time_, steps_)) return bad;
+  if (auto bad = floating_health(floating_, cfg_, time_, steps_)) {
+    trouble = true;
+    return bad;
+  }
 
   // Particles that left the domain are removed: through an open side that is
   // outflow; through a closed wall it is a leak, a sign of instability.

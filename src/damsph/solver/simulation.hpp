@@ -131,7 +131,7 @@ class Simulation {
   // reach of its own. Within a cell the store is ordered by id, so every
   // neighbour sum, and every result, has the bits of the run on one rank.
   // Throws std::invalid_argument for a case it does not cover yet
-  // (floating bodies, particle shifting). Works on one rank too (one slab).
+  // (particle shifting). Works on one rank too (one slab).
   void decompose();
   bool decomposed() const { return decomposed_; }
   // Whether particles() is this rank's part only (decomposed, not assembled).
@@ -157,7 +157,7 @@ class Simulation {
   std::vector<Vec<Dim>> boundary_forces();
   // boundary_forces() summed per body, with moments about each body's
   // reference point (the centre of its bounding box, moving with it).
-  // Serial sums in particle order: reproducible.
+  // Exact sums (ExactSum): reproducible in any order.
   std::vector<BodyLoad> body_loads();
   // Velocity, pressure and fluid fraction at each point.
   std::vector<ProbeSample<Dim>> probe(const std::vector<Vec<Dim>>& points);
@@ -256,8 +256,10 @@ class Simulation {
   std::vector<std::uint64_t> keys_;
   std::vector<std::int64_t> slab_;
   std::int64_t halo_columns_ = 0;
-  std::vector<std::uint8_t> halo_;  // per particle of a pass: a neighbour only
+  std::vector<std::uint8_t> halo_;     // per particle of a pass: a neighbour only
+  std::vector<std::int64_t> columns_;  // each particle's cell column, from rebalance()
   std::size_t halo_count_ = 0, migrated_ = 0;
+  bool hold_halo_ = false;  // the next evaluation keeps its halo (floating bodies' loads)
   std::int64_t column_of(std::size_t i) const;
   int owner_of(std::int64_t column) const;
   void rebalance(bool reduce);
