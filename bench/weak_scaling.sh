@@ -17,7 +17,8 @@
 # this run's time per fluid particle a rank holds, scaled by the cores the ranks share
 # (ideal: 1), and what stage 1's model of the compute alone
 # predicts from the one-rank run (docs/mpi.md, "Weak scaling"). CASES (2d,
-# 3d) picks one.
+# 3d) picks one; DECOMPOSITION=space runs the ranks decomposed (stage 2:
+# each its slab and a halo; "rest" is then each rank's own part's).
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -47,6 +48,7 @@ for c in $cases; do
     out="$work/run"
     rm -rf "$out"
     "${mpi[@]}" -np "$r" "$bin" run "$here/cases/${file[$c]}.toml" --out "$out" --threads 1 --quiet \
+      --decomposition "${DECOMPOSITION:-replicated}" \
       --set particles.dx="$dx" --set particles.fill=nearest --set time.max_steps="$steps" --set time.end=10 \
       --set output.frame_interval=0 >/dev/null 2>"$work/err" || { cat "$work/err" >&2; exit 1; }
     python3 - "$out/summary.json" "$r" >>"$rows" <<'PY'

@@ -295,6 +295,28 @@ TEST(MpiDecomposed, StoppedOnTwoRanksResumedOnThreeSameBits) {
   fs::remove_all(dir);
 }
 
+// The passes that read values their neighbours computed from their own
+// neighbours (mDBC ghost nodes, the kernel correction, SPS stresses) take a
+// halo twice as deep; with the MLS density filter (its own sort and halo)
+// and the symplectic integrator (rates carried from one step to the next
+// through the migration).
+TEST(MpiDecomposed, ChainedPassesFilterAndSymplecticSameBitsOn3Ranks) {
+  SKIP_WITHOUT_MPI();
+  const std::string text = damsph::test::gate_case("mpi_dd_chain", "symplectic", "mdbc", 0.03, false, R"([[probe]]
+name = "p1"
+at = [0.1, 0.02]
+[output]
+series_interval = 0.002
+force_interval = 0.001
+probe_interval = 0.001
+)");
+  expect_rank_counts_agree("mpi_dd_chain", text, {3}, 6,
+                           " --set particles.dx=0.005 --set physics.kernel_correction=true"
+                           " --set physics.viscosity.model=laminar_sps --set physics.density_filter.model=mls"
+                           " --set physics.density_filter.every=5",
+                           " --decomposition space");
+}
+
 // A floating body: its load is summed exactly over the ranks' wall
 // particles (each with its fluid neighbours from the halo) every step.
 TEST(MpiDecomposed, FloatingBody2dSameBitsOn2And3Ranks) {
