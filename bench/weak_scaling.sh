@@ -60,10 +60,11 @@ step, rate, ex = s["step_seconds"] / k, s["rate_pass_seconds"] / k, s["rate_exch
 print(sys.argv[2], n, s["fluid_particles"], step, rate, ex, step - rate - ex)
 PY
   done
-  python3 - "$rows" "$c" "$cores" <<'PY'
+  python3 - "$rows" "$c" "$cores" "${DECOMPOSITION:-replicated}" <<'PY'
 import sys
 rows = [l.split() for l in open(sys.argv[1])]
 c, cores = sys.argv[2], int(sys.argv[3])
+stage2 = len(sys.argv) > 4 and sys.argv[4] == "space"  # stage 1's model does not apply
 r1, n1, f1, t1, p1, e1, o1 = (float(v) for v in rows[0])
 for row in rows:
     r, n, f, t, p, e, o = (float(v) for v in row)
@@ -77,7 +78,7 @@ for row in rows:
     # the fluid. What the run loses beyond it is the exchange: the transfer,
     # and the waiting for the slowest rank.
     model_t = share * (o1 * n / n1 + p1 * (f / r) / (f1 / r1))
-    model = (t1 / (f1 / r1)) * share / (model_t / (f / r))
+    model = (t1 / (f1 / r1)) * share / (model_t / (f / r)) if not stage2 else float("nan")
     print(f"{c:<4} {int(r):>5} {int(n):>9} {1e3 * t:>12.2f} {1e3 * p:>9.2f} {1e3 * e:>9.2f} {1e3 * o:>9.2f}"
           f" {eff:>10.3f} {model:>10.3f}")
 PY

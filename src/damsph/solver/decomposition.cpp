@@ -188,7 +188,6 @@ void Simulation<Dim>::drop_halo() {
 template <int Dim>
 void Simulation<Dim>::assemble() {
   if (!holds_part()) return;
-  const auto t0 = std::chrono::steady_clock::now();
   const auto& P = *P_;
   const std::size_t n = P.size(), rec = P.registry.record_bytes();
   std::vector<std::byte> mine(n * sizeof(std::uint64_t));
@@ -225,7 +224,6 @@ void Simulation<Dim>::assemble() {
   whole_ = true;
   cells_match_store_ = false;
   sample_cells_.reset();
-  exchange_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 template <int Dim>
