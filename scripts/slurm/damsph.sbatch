@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# One damsph case on several nodes with Slurm (docs/mpi.md). Each MPI rank
-# holds the whole particle store and computes a share of the rate pass, so
-# give every rank the memory of the whole run (`damsph check CASE` prints
-# the estimate) and its cores as OpenMP threads.
+# One damsph case on several nodes with Slurm (docs/mpi.md). By default
+# each MPI rank holds the whole particle store and computes a share of the
+# rate pass, so give every rank the memory of the whole run (`damsph check
+# CASE` prints the estimate) and its cores as OpenMP threads. With
+# DECOMPOSITION=space each rank steps its own slab of space and a halo (the
+# same results; the set-up and each output still hold the whole store).
 #
 #   sbatch scripts/slurm/damsph.sbatch CASE.toml OUT [--set KEY=VALUE ...]
 #   sbatch scripts/slurm/damsph.sbatch --resume OUT [--set time.end=T]
@@ -36,4 +38,4 @@ fi
 # srun starts one rank per task with its cores (--cpus-per-task); only the
 # first rank writes OUT, which must be on a file system every node sees.
 # (With Open MPI's launcher instead: mpirun --map-by ppr:1:node:pe=$threads.)
-srun --cpu-bind=cores "$DAMSPH" "${cmd[@]}" --threads "$threads"
+srun --cpu-bind=cores "$DAMSPH" "${cmd[@]}" --threads "$threads" --decomposition "${DECOMPOSITION:-replicated}"
