@@ -7,7 +7,12 @@ all-gathers the rates (1 + dim values a particle without XSPH).
 Stage 2 (the design of docs/mpi.md): a rank holds its region's P particles
 and a halo of the particles within 2h of its faces from its neighbours,
 exchanged before each rate pass; particles that cross move once a step; the
-time step is one all-reduce.
+time step is one all-reduce. "cube" subdomains are the design's (a
+partition in every direction); "slabs" are what is built
+(`--decomposition space`: slabs along x, the halo a slab's whole section on
+each face), in a domain that grows in every direction with the ranks
+(a cube of R P particles) and in a flume that grows in length only (its
+section that of one rank's cube).
 
 The per-particle costs default to bench/weak_scaling.sh's one-rank runs on
 this project's 2-core machine (one thread, per particle-step); the network to
@@ -51,7 +56,21 @@ def step_times(c, ranks, per_rank, threads, alpha, beta, evaluations=1):
     exchange = alpha * neighbours + 8 * values * halo / beta
     migrate = alpha * neighbours + 8 * values * 0.05 * halo / layers / beta
     stage2 = (rest * (per_rank + halo) + work * per_rank) / threads + evaluations * exchange + migrate + alpha * log_r
-    return ideal, stage1, stage2, halo
+
+    # Slabs: the section of a domain of R P particles that grows in every
+    # direction (cube) or in x only (flume), 2 faces (one at the ends).
+    def slab_time(section):
+        faces = min(2, ranks - 1)
+        h = faces * layers * section if ranks > 1 else 0.0
+        ex = alpha * faces + 8 * values * h / beta
+        mig = alpha * faces + 8 * values * 0.05 * h / layers / beta
+        return (rest * (per_rank + h) + work * per_rank) / threads + evaluations * ex + mig + alpha * log_r, h
+
+    cube_section = (ranks * per_rank) ** ((dim - 1) / dim)
+    flume_section = per_rank ** ((dim - 1) / dim)
+    slabs_cube, halo_cube = slab_time(cube_section)
+    slabs_flume, _ = slab_time(flume_section)
+    return ideal, stage1, stage2, halo, slabs_cube, slabs_flume, halo_cube
 
 
 def main():
@@ -65,13 +84,15 @@ def main():
     alpha, beta = a.latency_us * 1e-6, a.gbytes_per_s * 1e9
     print(f"{a.per_rank:.3g} particles a rank on {a.threads} cores; latency {a.latency_us} us, "
           f"{a.gbytes_per_s} GB/s; efficiency = ideal step / modelled step")
-    print(f"{'case':<4} {'ranks':>6} {'halo %':>7} {'stage 1':>8} {'stage 2':>8} {'stage 1 store GB/rank':>22}")
+    print(f"{'case':<4} {'ranks':>6} {'halo %':>7} {'stage 1':>8} {'stage 2':>8} {'slab halo %':>12}"
+          f" {'slabs, cube':>12} {'slabs, flume':>13} {'stage 1 store GB/rank':>22}")
     for name, c in CASES.items():
         for r in (int(v) for v in a.ranks.split(",")):
-            ideal, s1, s2, halo = step_times(c, r, a.per_rank, a.threads, alpha, beta)
+            ideal, s1, s2, halo, sc, sf, hc = step_times(c, r, a.per_rank, a.threads, alpha, beta)
             bytes_per_particle = 150 if c["dim"] == 2 else 250  # issue 14's memory goals
             store = r * a.per_rank * bytes_per_particle / 1e9
-            print(f"{name:<4} {r:>6} {100 * halo / a.per_rank:>7.1f} {ideal / s1:>8.3f} {ideal / s2:>8.3f} {store:>22.2f}")
+            print(f"{name:<4} {r:>6} {100 * halo / a.per_rank:>7.1f} {ideal / s1:>8.3f} {ideal / s2:>8.3f}"
+                  f" {100 * hc / a.per_rank:>12.1f} {ideal / sc:>12.3f} {ideal / sf:>13.3f} {store:>22.2f}")
 
 
 if __name__ == "__main__":

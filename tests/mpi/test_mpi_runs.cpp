@@ -246,6 +246,14 @@ TEST(MpiDecomposed, Obstacle3dSameBitsOn2And4Ranks) {
   expect_rank_counts_agree("mpi_dd_box3d", box_3d_case(), {2, 4}, 8, "", " --decomposition space");
 }
 
+// mDBC in 3D: the walls' halo one query deep, the fluid's two and the
+// largest ghost offset (along any axis) deeper.
+TEST(MpiDecomposed, Obstacle3dMdbcSameBitsOn3Ranks) {
+  SKIP_WITHOUT_MPI();
+  expect_rank_counts_agree("mpi_dd_box3d_mdbc", box_3d_case(), {3}, 8, " --set boundary.model=mdbc",
+                           " --decomposition space");
+}
+
 // Migration under a fast flow: to 0.12 s the released water runs along the
 // 4 ranks' slabs (over 1 m/s), particles cross slab faces every few steps
 // and the slabs move with the water; the same bits as the plain run, and

@@ -5,11 +5,13 @@
 // direction of travel), one a rank, balanced by the cost of their particles
 // (a fluid particle 8, a wall particle 1) at every pass. Before each
 // neighbour pass a rank sends the particles that crossed into another's
-// slab (migration) and then copies of its particles within halo_columns_ of
-// another's slab (the halo); after the pass the halo goes. The halo is whole
-// cells, every particle of the columns a pass reads, so each cell's run in
-// the sorted store (by cell, then id) is the one-rank run: the same
-// candidates in the same order, the same sums.
+// slab (migration) and then copies of its particles within reach of
+// another's slab (the halo: halo_fluid_ columns for fluid particles,
+// halo_walls_ for walls); after the pass the halo goes. The halo is whole
+// cells, every particle of a kind in the columns where a pass reads that
+// kind (the cell list bins fluid and walls apart), so each cell's run in the
+// sorted store (by cell, then id) is the one-rank run: the same candidates
+// in the same order, the same sums.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -41,13 +43,16 @@ void Simulation<Dim>::decompose() {
     throw std::invalid_argument(
         "--decomposition space does not cover physics.shifting yet (it searches neighbours after the step, "
         "without a halo); run without it");
-  // How far a pass reads: a query spans split() cells each way; the passes
-  // before the rates (mDBC's ghost nodes, the kernel correction, the SPS
-  // stresses) give each neighbour values from its own neighbours, one more
-  // query, and a ghost node lies up to its offset from its wall particle.
+  // How far a pass reads, in columns: a query spans q = split() each way.
+  // The kernel correction and the SPS stresses give each particle values
+  // from its own neighbours, which its neighbours read: two queries, walls
+  // and fluid. mDBC gives each wall particle read by the rates (one query,
+  // or two with those) the density of the fluid around its ghost node, up
+  // to the ghost offset g away: the fluid one more query and g deeper; a
+  // ghost reads fluid only, so the walls go no deeper.
   const auto& walls = rate_params_.walls;
-  const bool chained =
-      walls.kind == WallTreatment::Mdbc || kgc_.has_value() || std::holds_alternative<LaminarSps>(viscosity_);
+  const bool chained = kgc_.has_value() || std::holds_alternative<LaminarSps>(viscosity_);
+  const bool mdbc = walls.kind == WallTreatment::Mdbc;
   Real ghost = 0;
   if (P_->has_ghosts())
     for (std::size_t i = 0; i < P_->size(); ++i) {
@@ -55,8 +60,9 @@ void Simulation<Dim>::decompose() {
       for (int d = 0; d < Dim; ++d) g2 += P_->ghost[d][i] * P_->ghost[d][i];
       ghost = std::max(ghost, std::sqrt(g2));
     }
-  halo_columns_ = cells_.split() * (chained ? 2 : 1) +
-                  (chained ? static_cast<std::int64_t>(std::ceil(ghost / cells_.cell_width())) : 0);
+  const std::int64_t q = cells_.split();
+  halo_walls_ = chained ? 2 * q : q;
+  halo_fluid_ = halo_walls_ + (mdbc ? q + static_cast<std::int64_t>(std::ceil(ghost / cells_.cell_width())) : 0);
   decomposed_ = true;
   keep_own_part();
 }
@@ -146,8 +152,8 @@ void Simulation<Dim>::redistribute() {
   const std::size_t arrived = append(P, got, parts);
   migrated_ += arrived;
   for (std::size_t i = P.size() - arrived; i < P.size(); ++i) columns.push_back(column_of(i));
-  // The halo: copies of the particles within halo_columns_ of another
-  // rank's slab, for its passes. Only the columns that near: a slab's own
+  // The halo: copies of the particles within reach of another rank's slab,
+  // for its passes. Only the columns that near: a slab's own
   // particles lie in [slab_[me], slab_[me + 1]).
   for (std::size_t q = 0; q < ranks; ++q) {
     to[q].clear();
@@ -155,11 +161,11 @@ void Simulation<Dim>::redistribute() {
   }
   const std::int64_t my_lo = slab_[me], my_hi = slab_[me + 1];
   for (std::size_t i = 0; i < P.size(); ++i) {
-    const std::int64_t c = columns[i];
-    if (c - my_lo >= halo_columns_ && my_hi - 1 - c >= halo_columns_) continue;  // inside, far from the faces
+    const std::int64_t c = columns[i], H = P.is_fluid(i) ? halo_fluid_ : halo_walls_;
+    if (c - my_lo >= H && my_hi - 1 - c >= H) continue;  // inside, far from the faces
     for (std::size_t q = 0; q < ranks; ++q) {
       const std::int64_t lo = slab_[q], hi = slab_[q + 1];
-      if (q != me && lo != hi && ((c >= lo - halo_columns_ && c < lo) || (c >= hi && c < hi + halo_columns_)))
+      if (q != me && lo != hi && ((c >= lo - H && c < lo) || (c >= hi && c < hi + H)))
         to[q].push_back(static_cast<std::uint32_t>(i));
     }
   }

@@ -255,7 +255,7 @@ class Simulation {
   std::unique_ptr<Particles<Dim>> part_;  // this rank's part while assembled
   std::vector<std::uint64_t> keys_;
   std::vector<std::int64_t> slab_;
-  std::int64_t halo_columns_ = 0;
+  std::int64_t halo_fluid_ = 0, halo_walls_ = 0;  // columns of halo, fluid and walls
   std::vector<std::uint8_t> halo_;     // per particle of a pass: a neighbour only
   std::vector<std::int64_t> columns_;  // each particle's cell column, from rebalance()
   std::size_t halo_count_ = 0, migrated_ = 0;
