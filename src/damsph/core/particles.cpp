@@ -250,6 +250,18 @@ void FieldRegistry::compact(std::span<const std::uint32_t> keep) {
   resize(keep.size());
 }
 
+void FieldRegistry::shrink_to_fit() {
+  for (auto& f : fields_)
+    std::visit(
+        [](auto& comps) {
+          for (auto* c : comps) c->shrink_to_fit();
+        },
+        f.components);
+  scratch_real_.shrink_to_fit();
+  scratch_u32_.shrink_to_fit();
+  scratch_u8_.shrink_to_fit();
+}
+
 namespace {
 // One pointer per component of a vector field, as the registry takes them.
 template <std::size_t N>

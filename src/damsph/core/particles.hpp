@@ -73,6 +73,8 @@ class FieldRegistry {
   // Keeps the particles `keep` (strictly increasing), in place, every
   // array (all roles: the rates stay with their particles).
   void compact(std::span<const std::uint32_t> keep);
+  // Gives back the memory the arrays hold beyond their particles.
+  void shrink_to_fit();
   // DAMSPH_CHECK that every registered array has n entries (nothing when
   // the checks are compiled out).
   void check_lengths(std::size_t n) const;

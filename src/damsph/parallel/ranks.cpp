@@ -192,6 +192,14 @@ std::vector<std::byte> Ranks::exchange(const std::vector<std::vector<std::byte>>
   return out_buf;
 }
 
+void Ranks::broadcast(std::vector<std::byte>& data, int root) const {
+  if (size == 1) return;
+  auto count = static_cast<std::uint64_t>(data.size());
+  MPI_Bcast(&count, 1, MPI_UINT64_T, root, MPI_COMM_WORLD);
+  data.resize(count);
+  MPI_Bcast(data.data(), mpi_count(data.size()), MPI_BYTE, root, MPI_COMM_WORLD);
+}
+
 std::vector<std::byte> Ranks::allgather(std::span<const std::byte> mine, std::vector<IndexRange>& parts) const {
   const auto n = static_cast<std::size_t>(size);
   if (size == 1) {
@@ -242,6 +250,7 @@ std::vector<std::byte> Ranks::exchange(const std::vector<std::vector<std::byte>>
   parts.assign(1, {0, send.at(0).size()});
   return send.at(0);
 }
+void Ranks::broadcast(std::vector<std::byte>&, int) const {}
 std::vector<std::byte> Ranks::allgather(std::span<const std::byte> mine, std::vector<IndexRange>& parts) const {
   parts.assign(1, {0, mine.size()});
   return {mine.begin(), mine.end()};

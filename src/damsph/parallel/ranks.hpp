@@ -76,6 +76,8 @@ struct Ranks {
   // sent to this one, in rank order (one buffer), with each part's range.
   std::vector<std::byte> exchange(const std::vector<std::vector<std::byte>>& send,
                                   std::vector<IndexRange>& parts) const;
+  // `data` of rank `root` on every rank (resized to it).
+  void broadcast(std::vector<std::byte>& data, int root) const;
   // Every rank's `mine`, concatenated in rank order, on every rank, with
   // each rank's range.
   std::vector<std::byte> allgather(std::span<const std::byte> mine, std::vector<IndexRange>& parts) const;

@@ -100,6 +100,7 @@ void Simulation<Dim>::keep_own_part() {
     if (owner_of(columns_[i]) == ranks_.rank) keep.push_back(static_cast<std::uint32_t>(i));
   keys_.assign(keep.begin(), keep.end());
   P.registry.compact(keep);
+  P.registry.shrink_to_fit();  // the whole store's memory goes
   cells_match_store_ = false;
   sample_cells_.reset();
 }
@@ -189,56 +190,55 @@ void Simulation<Dim>::drop_halo() {
   cells_match_store_ = false;
 }
 
-// Every rank's part with its keys, gathered, each particle put at its key's
-// place: the store one rank holds, field for field.
+// Every rank's keys, gathered, give each particle its place in the whole
+// store; then each rank's particles in turn go to every rank (one part's
+// buffer at a time) and into their places: the store one rank holds, field
+// for field. The part itself is freed: disperse() takes it back from the
+// whole.
 template <int Dim>
 void Simulation<Dim>::assemble() {
   if (!holds_part()) return;
-  const auto& P = *P_;
-  const std::size_t n = P.size(), rec = P.registry.record_bytes();
-  std::vector<std::byte> mine(n * sizeof(std::uint64_t));
-  std::memcpy(mine.data(), keys_.data(), mine.size());
-  std::vector<std::uint32_t> all(n);
-  std::iota(all.begin(), all.end(), 0u);
-  P.registry.pack(all, mine);
+  const std::size_t n = P_->size();
+  std::vector<std::byte> key_bytes(n * sizeof(std::uint64_t));
+  std::memcpy(key_bytes.data(), keys_.data(), key_bytes.size());
   std::vector<IndexRange> parts;
-  const auto got = ranks_.allgather(mine, parts);
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> order;  // key, arrival
-  std::vector<std::size_t> count(parts.size());
-  for (std::size_t r = 0; r < parts.size(); ++r) {
-    count[r] = parts[r].size() / (sizeof(std::uint64_t) + rec);
-    for (std::size_t k = 0; k < count[r]; ++k) {
-      std::uint64_t key = 0;
-      std::memcpy(&key, got.data() + parts[r].lo + k * sizeof(std::uint64_t), sizeof key);
-      order.emplace_back(key, static_cast<std::uint32_t>(order.size()));
-    }
+  const auto keys = ranks_.allgather(key_bytes, parts);
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> order(keys.size() / sizeof(std::uint64_t));  // key, arrival
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    std::memcpy(&order[k].first, keys.data() + k * sizeof(std::uint64_t), sizeof(std::uint64_t));
+    order[k].second = static_cast<std::uint32_t>(k);
   }
   std::sort(order.begin(), order.end());
   std::vector<std::uint32_t> dest(order.size());
   for (std::size_t k = 0; k < order.size(); ++k) dest[order[k].second] = static_cast<std::uint32_t>(k);
   auto whole = std::make_unique<Particles<Dim>>();
-  whole->same_fields_as(P);
+  whole->same_fields_as(*P_);
+  std::vector<std::byte> mine;
+  std::vector<std::uint32_t> all(n);
+  std::iota(all.begin(), all.end(), 0u);
+  P_->registry.pack(all, mine);
+  P_.reset();
   whole->resize(order.size());
-  std::size_t first = 0;
+  std::vector<std::byte> buf;
   for (std::size_t r = 0; r < parts.size(); ++r) {
-    const std::size_t at = parts[r].lo + count[r] * sizeof(std::uint64_t);
-    whole->registry.unpack(std::span(got).subspan(at, count[r] * rec), std::span(dest).subspan(first, count[r]));
-    first += count[r];
+    const std::size_t first = parts[r].lo / sizeof(std::uint64_t), count = parts[r].size() / sizeof(std::uint64_t);
+    if (r == static_cast<std::size_t>(ranks_.rank)) buf.swap(mine);
+    ranks_.broadcast(buf, static_cast<int>(r));
+    whole->registry.unpack(buf, std::span(dest).subspan(first, count));
   }
-  part_ = std::move(P_);
   P_ = std::move(whole);
   whole_ = true;
   cells_match_store_ = false;
   sample_cells_.reset();
 }
 
+// Each rank keeps its slab of the whole store (what the outputs read, as
+// they left it).
 template <int Dim>
 void Simulation<Dim>::disperse() {
   if (!whole_) return;
-  P_ = std::move(part_);
   whole_ = false;
-  cells_match_store_ = false;
-  sample_cells_.reset();
+  keep_own_part();
 }
 
 #define DAMSPH_DECOMPOSITION(D)                                      \

@@ -755,9 +755,7 @@ std::optional<Instability> Simulation<Dim>::check_health() {
   if (!ranks_.any(trouble) && !energy_gain_exceeded()) return std::nullopt;
   assemble();
   auto bad = check_health_impl(false, trouble);
-  whole_ = false;
-  part_.reset();
-  keep_own_part();
+  disperse();
   return bad;
 }
 

@@ -138,7 +138,7 @@ class Simulation {
   bool holds_part() const { return decomposed_ && !whole_; }
   // Decomposed: the whole store on every rank, in the order one rank holds
   // it, for output and checkpoints (a collective call); disperse() goes back
-  // to this rank's part, which the whole store's use left as it was.
+  // to this rank's slab of it (no communication).
   void assemble();
   void disperse();
   // Rank r holds cell columns [slabs()[r], slabs()[r + 1]) (decomposed).
@@ -252,7 +252,6 @@ class Simulation {
   // place in the order one rank holds the store (after a sort: cell, then
   // id; after keep_own_part(): the whole store's index).
   bool decomposed_ = false, whole_ = false;
-  std::unique_ptr<Particles<Dim>> part_;  // this rank's part while assembled
   std::vector<std::uint64_t> keys_;
   std::vector<std::int64_t> slab_;
   std::int64_t halo_fluid_ = 0, halo_walls_ = 0;  // columns of halo, fluid and walls
