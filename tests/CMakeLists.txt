@@ -38,6 +38,14 @@ target_compile_definitions(regression_tests PRIVATE DAMSPH_BUILD_DIR="${PROJECT_
 # plain run (skipped in a build without MPI). Labels mpi and regression.
 damsph_test(mpi_tests mpi mpi/test_split.cpp mpi/test_mpi_runs.cpp)
 add_dependencies(mpi_tests damsph)
+# Run by mpi_tests under mpirun: the decomposed ranks' neighbour lists
+# against the whole store's (tests/mpi/halo_check.cpp).
+add_executable(mpi_halo_check mpi/halo_check.cpp)
+target_link_libraries(mpi_halo_check PRIVATE damsph::core)
+damsph_set_warnings(mpi_halo_check)
+add_dependencies(mpi_tests mpi_halo_check)
+add_dependencies(damsph_tests mpi_halo_check)
+target_compile_definitions(mpi_tests PRIVATE DAMSPH_HALO_CHECK="$<TARGET_FILE:mpi_halo_check>")
 # Discovery passes one label only; the second goes on after it (run by ctest
 # after the discovered tests' own file, which lists them in mpi_tests_TESTS).
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/mpi_tests_labels.cmake

@@ -254,6 +254,27 @@ TEST(MpiDecomposed, Obstacle3dMdbcSameBitsOn3Ranks) {
                            " --decomposition space");
 }
 
+// Halo correctness against the whole store: after some steps (the water
+// moving, particles migrated), each particle's neighbour list on its rank,
+// with the halo, is the one-rank list, id for id and in order; every
+// particle on exactly one rank (tests/mpi/halo_check.cpp). 2D with mDBC
+// (the deep fluid halo) on 3 ranks, 3D with an obstacle on 4.
+TEST(MpiDecomposed, HaloHoldsEveryNeighbourOfEveryParticle) {
+  SKIP_WITHOUT_MPI();
+  const auto dir = damsph::test::temp_dir("mpi_dd_halo");
+  const auto gate = damsph::test::write_text(dir / "gate.toml", gate_case(false, "mdbc"));
+  const auto box = damsph::test::write_text(dir / "box.toml", box_3d_case());
+  const std::string check = " '" + std::string(DAMSPH_HALO_CHECK) + "' ";
+  auto res = sh("$M -np 3" + check + gate.string() + " 150 --set particles.dx=0.005 --set time.end=1");
+  ASSERT_EQ(res.code, 0) << res.output;
+  EXPECT_NE(res.output.find(" 0 lists differ"), std::string::npos) << res.output;
+  EXPECT_EQ(res.output.find(" 0 halo particles"), std::string::npos) << res.output;
+  res = sh("$M -np 4" + check + box.string() + " 40 --set time.end=1");
+  ASSERT_EQ(res.code, 0) << res.output;
+  EXPECT_NE(res.output.find(" 0 lists differ"), std::string::npos) << res.output;
+  fs::remove_all(dir);
+}
+
 // Migration under a fast flow: to 0.12 s the released water runs along the
 // 4 ranks' slabs (over 1 m/s), particles cross slab faces every few steps
 // and the slabs move with the water; the same bits as the plain run, and
@@ -279,6 +300,13 @@ TEST(MpiDecomposed, ParticlesMigrateUnderAFastFlowSameBits) {
   line >> halo >> word >> word >> word >> word >> word >> word >> moved;
   EXPECT_GT(halo, 50u) << log.substr(at, 200);
   EXPECT_GT(moved, 100u) << log.substr(at, 200);
+  // The slabs rebalanced at every pass (above) or the first pass's kept:
+  // other slabs, other migrations, the same bits.
+  const auto frozen = dir / "np4_frozen";
+  res = sh("$M -np 4 $D run " + file.string() + " --out " + frozen.string() + sets +
+           " --decomposition space --frozen-rank-split");
+  ASSERT_EQ(res.code, 0) << res.output;
+  expect_same_outputs(dir / "plain", frozen, 14);
   fs::remove_all(dir);
 }
 

@@ -241,6 +241,30 @@ void Simulation<Dim>::disperse() {
   keep_own_part();
 }
 
+template <int Dim>
+std::vector<std::vector<std::uint32_t>> Simulation<Dim>::neighbour_lists(std::vector<std::uint32_t>& ids) {
+  if (whole_) throw std::logic_error("neighbour_lists: the whole store is out (disperse() first)");
+  if (decomposed_) redistribute();
+  sort_by_cell(true);
+  rates_valid_ = false;
+  auto& P = *P_;
+  if (decomposed_) {
+    halo_.resize(P.size());
+    for (std::size_t i = 0; i < P.size(); ++i) halo_[i] = owner_of(column_of(i)) != ranks_.rank ? 1 : 0;
+  }
+  const PositionsView<Dim> X = P.positions();
+  std::vector<std::vector<std::uint32_t>> lists;
+  ids.clear();
+  for (std::size_t i = 0; i < P.size(); ++i) {
+    if (decomposed_ && halo_[i] != 0) continue;
+    ids.push_back(P.id[i]);
+    auto& l = lists.emplace_back();
+    cells_.for_each_neighbor(X, i, [&](std::size_t j, const Vec<Dim>&, Real) { l.push_back(P.id[j]); });
+  }
+  if (decomposed_) drop_halo();
+  return lists;
+}
+
 #define DAMSPH_DECOMPOSITION(D)                                      \
   template std::int64_t Simulation<D>::column_of(std::size_t) const; \
   template int Simulation<D>::owner_of(std::int64_t) const;          \
@@ -250,7 +274,8 @@ void Simulation<Dim>::disperse() {
   template void Simulation<D>::redistribute();                       \
   template void Simulation<D>::drop_halo();                          \
   template void Simulation<D>::assemble();                           \
-  template void Simulation<D>::disperse();
+  template void Simulation<D>::disperse();                           \
+  template std::vector<std::vector<std::uint32_t>> Simulation<D>::neighbour_lists(std::vector<std::uint32_t>&);
 DAMSPH_DECOMPOSITION(2)
 DAMSPH_DECOMPOSITION(3)
 

@@ -145,6 +145,12 @@ class Simulation {
   const std::vector<std::int64_t>& slabs() const { return slab_; }
   // Halo particles a rank received for the last pass (decomposed).
   std::size_t last_halo_count() const { return halo_count_; }
+  // For tests of the halo: sorts as an evaluation does (decomposed: with
+  // the migration and the halo first), then lists, for each particle this
+  // rank computes (decomposed: its own), its id in `ids` and the ids of its
+  // neighbours within the kernel support in the order a pass visits them.
+  // The rates are stale after it (the sort does not carry them).
+  std::vector<std::vector<std::uint32_t>> neighbour_lists(std::vector<std::uint32_t>& ids);
   // Particles that moved into or out of this rank's slab so far (decomposed).
   std::size_t migrated_count() const { return migrated_; }
   // Brings the pressure field up to date with the densities (for output).
