@@ -361,18 +361,13 @@ TEST(MpiDecomposed, FloatingBody2dSameBitsOn2And3Ranks) {
                            " --decomposition space");
 }
 
-// What it does not cover yet is refused with the reason, exit 2, nothing
-// written.
-TEST(MpiDecomposed, RefusesShiftingWithTheReason) {
+// Particle shifting after the step: a halo gathered without a sort (the
+// rates stay valid), the store put in the one-rank order by key, two
+// queries deep (its second pass reads the first's results).
+TEST(MpiDecomposed, ShiftingSameBitsOn2And3Ranks) {
   SKIP_WITHOUT_MPI();
-  const auto dir = damsph::test::temp_dir("mpi_dd_shift");
-  const auto file = damsph::test::write_text(dir / "case.toml", gate_case(false, "dynamic"));
-  const auto res = sh("$M -np 2 $D run " + file.string() + " --out " + (dir / "out").string() +
-                      " --quiet --decomposition space --set physics.shifting=fickian");
-  EXPECT_EQ(res.code, 2) << res.output;
-  EXPECT_NE(res.output.find("--decomposition space does not cover physics.shifting"), std::string::npos) << res.output;
-  EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
-  fs::remove_all(dir);
+  expect_rank_counts_agree("mpi_dd_shift", gate_case(false, "dynamic"), {2, 3}, 14,
+                           " --set particles.dx=0.005 --set physics.shifting=fickian", " --decomposition space");
 }
 
 // Other commands refuse several ranks (exit 2, one message); a bad case

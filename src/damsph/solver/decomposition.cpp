@@ -39,10 +39,6 @@ int Simulation<Dim>::owner_of(std::int64_t column) const {
 template <int Dim>
 void Simulation<Dim>::decompose() {
   if (decomposed_) return;
-  if (cfg_.physics.shifting.model != ShiftingKind::None)
-    throw std::invalid_argument(
-        "--decomposition space does not cover physics.shifting yet (it searches neighbours after the step, "
-        "without a halo); run without it");
   // How far a pass reads, in columns: a query spans q = split() each way.
   // The kernel correction and the SPS stresses give each particle values
   // from its own neighbours, which its neighbours read: two queries, walls
@@ -63,6 +59,12 @@ void Simulation<Dim>::decompose() {
   const std::int64_t q = cells_.split();
   halo_walls_ = chained ? 2 * q : q;
   halo_fluid_ = halo_walls_ + (mdbc ? q + static_cast<std::int64_t>(std::ceil(ghost / cells_.cell_width())) : 0);
+  // Shifting: its second pass reads the first's normals and divergence of
+  // each neighbour, every kind: two queries.
+  if (cfg_.physics.shifting.model != ShiftingKind::None) {
+    halo_walls_ = std::max(halo_walls_, 2 * q);
+    halo_fluid_ = std::max(halo_fluid_, 2 * q);
+  }
   decomposed_ = true;
   keep_own_part();
 }
@@ -125,11 +127,26 @@ std::size_t append(Particles<Dim>& P, std::span<const std::byte> in, std::span<c
 }  // namespace
 
 template <int Dim>
-void Simulation<Dim>::redistribute() {
+void Simulation<Dim>::redistribute(bool carry_keys) {
   const auto t0 = std::chrono::steady_clock::now();
   auto& P = *P_;
   const auto ranks = static_cast<std::size_t>(ranks_.size);
   const auto me = static_cast<std::size_t>(ranks_.rank);
+  if (carry_keys && keys_.size() != P.size()) throw std::logic_error("redistribute: keys of another store");
+  // The keys of the particles sent, in the order they are appended.
+  auto exchange_keys = [&](const std::vector<std::vector<std::uint32_t>>& to) {
+    std::vector<std::vector<std::byte>> bytes(ranks);
+    for (std::size_t r = 0; r < ranks; ++r) {
+      bytes[r].resize(to[r].size() * sizeof(std::uint64_t));
+      for (std::size_t k = 0; k < to[r].size(); ++k)
+        std::memcpy(bytes[r].data() + k * sizeof(std::uint64_t), &keys_[to[r][k]], sizeof(std::uint64_t));
+    }
+    std::vector<IndexRange> parts;
+    const auto got = ranks_.exchange(bytes, parts);
+    std::vector<std::uint64_t> keys(got.size() / sizeof(std::uint64_t));
+    std::memcpy(keys.data(), got.data(), got.size());
+    return keys;
+  };
   rebalance(true);
   // Migration: each particle to the rank whose slab it is in now.
   std::vector<std::vector<std::uint32_t>> to(ranks);
@@ -149,6 +166,12 @@ void Simulation<Dim>::redistribute() {
   std::vector<IndexRange> parts;
   auto got = ranks_.exchange(send, parts);
   migrated_ += P.size() - stay.size();
+  if (carry_keys) {
+    const auto arriving = exchange_keys(to);
+    for (std::size_t k = 0; k < stay.size(); ++k) keys_[k] = keys_[stay[k]];
+    keys_.resize(stay.size());
+    keys_.insert(keys_.end(), arriving.begin(), arriving.end());
+  }
   if (stay.size() != P.size()) P.registry.compact(stay);
   const std::size_t arrived = append(P, got, parts);
   migrated_ += arrived;
@@ -172,6 +195,10 @@ void Simulation<Dim>::redistribute() {
   }
   for (std::size_t q = 0; q < ranks; ++q) P.registry.pack(to[q], send[q]);
   got = ranks_.exchange(send, parts);
+  if (carry_keys) {
+    const auto arriving = exchange_keys(to);
+    keys_.insert(keys_.end(), arriving.begin(), arriving.end());
+  }
   halo_count_ = append(P, got, parts);
   exchange_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -265,13 +292,42 @@ std::vector<std::vector<std::uint32_t>> Simulation<Dim>::neighbour_lists(std::ve
   return lists;
 }
 
+// After the step, without a sort (the rates stay valid): the migration and
+// the halo with their keys, then the store put in the keys' order (every
+// array carried), which is the order of the one-rank store the shift's
+// index bins; the halo leaves after the shift.
+template <int Dim>
+void Simulation<Dim>::gather_halo_in_place() {
+  redistribute(true);
+  auto& P = *P_;
+  const std::size_t n = P.size();
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return keys_[a] < keys_[b]; });
+  bool sorted = true;
+  for (std::size_t k = 0; k < n && sorted; ++k) sorted = order[k] == k;
+  if (!sorted) {
+    std::vector<std::byte> buf;
+    P.registry.pack(order, buf);
+    std::vector<std::uint32_t> place(n);
+    std::iota(place.begin(), place.end(), 0u);
+    P.registry.unpack(buf, place);
+    std::vector<std::uint64_t> keys(n);
+    for (std::size_t k = 0; k < n; ++k) keys[k] = keys_[order[k]];
+    keys_.swap(keys);
+  }
+  halo_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) halo_[i] = owner_of(column_of(i)) != ranks_.rank ? 1 : 0;
+}
+
 #define DAMSPH_DECOMPOSITION(D)                                      \
   template std::int64_t Simulation<D>::column_of(std::size_t) const; \
   template int Simulation<D>::owner_of(std::int64_t) const;          \
   template void Simulation<D>::decompose();                          \
   template void Simulation<D>::rebalance(bool);                      \
   template void Simulation<D>::keep_own_part();                      \
-  template void Simulation<D>::redistribute();                       \
+  template void Simulation<D>::redistribute(bool);                   \
+  template void Simulation<D>::gather_halo_in_place();               \
   template void Simulation<D>::drop_halo();                          \
   template void Simulation<D>::assemble();                           \
   template void Simulation<D>::disperse();                           \

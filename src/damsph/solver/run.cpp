@@ -586,13 +586,7 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
   if (!resuming && root) check_output_folder(opt.out, opt.force, c.file);
   Simulation<Dim> sim(c);
   sim.freeze_rank_split(opt.frozen_rank_split);
-  if (opt.decompose) {
-    try {
-      sim.decompose();
-    } catch (const std::invalid_argument& e) {
-      throw CaseError(c.file, 0, "--decomposition", e.what());
-    }
-  }
+  if (opt.decompose) sim.decompose();
   if (!resuming && root) {
     prepare_output_folder(opt.out, opt.force, c.file);
     fs::create_directories(opt.out / "frames");

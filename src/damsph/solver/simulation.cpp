@@ -678,7 +678,9 @@ void Simulation<Dim>::apply_density_filter() {
 template <int Dim>
 void Simulation<Dim>::apply_shifting(Real dt) {
   const auto& s = cfg_.physics.shifting;
-  const Real D = shifting_strength(s, cfg_.h, max_fluid_speed(*P_), dt);
+  if (decomposed_) gather_halo_in_place();
+  const Real speed = decomposed_ ? ranks_.max(max_fluid_speed(*P_)) : max_fluid_speed(*P_);
+  const Real D = shifting_strength(s, cfg_.h, speed, dt);
   PositionsView<Dim> X;
   for (int d = 0; d < Dim; ++d) X[d] = P_->x[d];
   const IndexCells<Dim> index(cells_, X, perm_, cell_scratch_, P_->kind);
@@ -688,6 +690,7 @@ void Simulation<Dim>::apply_shifting(Real dt) {
         last_shift_ = shift_particles<Dim>(*P_, index, kernel, s, D, cfg_.particles.dx, shift_scratch_);
       },
       kernel_);
+  if (decomposed_) drop_halo();
 }
 
 namespace {

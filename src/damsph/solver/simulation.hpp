@@ -130,8 +130,7 @@ class Simulation {
   // and for each neighbour pass a halo of the other ranks' particles within
   // reach of its own. Within a cell the store is ordered by id, so every
   // neighbour sum, and every result, has the bits of the run on one rank.
-  // Throws std::invalid_argument for a case it does not cover yet
-  // (particle shifting). Works on one rank too (one slab).
+  // Works on one rank too (one slab).
   void decompose();
   bool decomposed() const { return decomposed_; }
   // Whether particles() is this rank's part only (decomposed, not assembled).
@@ -184,7 +183,8 @@ class Simulation {
   // bodies) into or out of a checkpoint. load_state expects a Simulation built from the same case.
   void save_state(CheckpointWriter& w) const;
   void load_state(CheckpointReader& r);
-  // What the last particle shift did (physics.shifting; zero without it).
+  // What the last particle shift did (physics.shifting; zero without it;
+  // decomposed: this rank's, its halo counted).
   const ShiftStats& last_shift() const { return last_shift_; }
   // The floating obstacles' rigid-body states, in obstacle order.
   const std::vector<FloatingBody<Dim>>& floating_bodies() const { return floating_; }
@@ -269,7 +269,9 @@ class Simulation {
   int owner_of(std::int64_t column) const;
   void rebalance(bool reduce);
   void keep_own_part();
-  void redistribute();
+  // carry_keys: the keys go with the particles (no sort follows).
+  void redistribute(bool carry_keys = false);
+  void gather_halo_in_place();
   void drop_halo();
   // check_health's work; scan_only: only whether anything is to be removed
   // or unhealthy here (into trouble), nothing changed.
