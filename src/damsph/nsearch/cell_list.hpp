@@ -87,7 +87,9 @@ class CellList {
              std::span<const std::uint8_t> kind = {}, const ThreadRanges* split = nullptr) {
     if (2 * cells_ >= (std::size_t{1} << 32) - 1) throw std::length_error("cell grid too large");
     const std::size_t n = x[0].size();
-    groups_ = kind.empty() ? 1 : 2;
+    // An empty store is binned by kind too (its kind span is empty as well):
+    // a rank's slab may hold no particle for a while.
+    groups_ = kind.empty() && n > 0 ? 1 : 2;
     cell_start_.resize(groups_ * cells_ + 1);
     cell.resize(n);
     perm.resize(n);
