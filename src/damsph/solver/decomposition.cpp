@@ -3,7 +3,8 @@
 //
 // Space is cut into slabs of whole cell columns along x (the dam break's
 // direction of travel), one a rank, balanced by the cost of their particles
-// (a fluid particle 8, a wall particle 1) at every pass. Before each
+// (a fluid particle 8, a wall particle 1) at every pass. (Balancing the
+// passes' measured times instead was tried: docs/mpi.md.) Before each
 // neighbour pass a rank sends the particles that crossed into another's
 // slab (migration) and then copies of its particles within reach of
 // another's slab (the halo: halo_fluid_ columns for fluid particles,
@@ -81,44 +82,14 @@ void Simulation<Dim>::rebalance(bool reduce) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto columns = static_cast<std::size_t>(cells_.cells_along(0));
   std::vector<std::uint64_t> cost(columns, 0);
-  if (column_ns_.size() == columns) {
-    // The last pass's measured times (every rank has them after every
-    // pass): each column's from the rank that held it.
-    cost = column_ns_;
-    ranks_.sum(cost);
-  } else {
-    for (std::size_t i = 0; i < P_->size(); ++i) cost[static_cast<std::size_t>(columns_[i])] += P_->is_fluid(i) ? 8 : 1;
-    if (reduce) ranks_.sum(cost);
-  }
+  for (std::size_t i = 0; i < P_->size(); ++i) cost[static_cast<std::size_t>(columns_[i])] += P_->is_fluid(i) ? 8 : 1;
+  if (reduce) ranks_.sum(cost);
   const std::vector<std::size_t> weights(cost.begin(), cost.end());
   const auto parts = split_balanced(weights, ranks_.size);
   slab_.resize(parts.size() + 1);
   for (std::size_t r = 0; r < parts.size(); ++r) slab_[r] = static_cast<std::int64_t>(parts[r].lo);
   slab_.back() = static_cast<std::int64_t>(columns);
   split_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// Each block's time in the last pass, shared out evenly over the block's own
-// particles (not the halo's), summed by column. The slabs then follow the
-// cost as measured (fluid with many neighbours, the walls' share, the free
-// surface), not a count; which rank computes a particle moves no bit.
-template <int Dim>
-void Simulation<Dim>::time_columns() {
-  const auto& P = *P_;
-  const auto& seconds = P_->threads.block_seconds();
-  const std::size_t n = P.size(), block = ThreadRanges::block;
-  // Every rank has the histogram after every pass (rebalance() sums it).
-  column_ns_.assign(static_cast<std::size_t>(cells_.cells_along(0)), 0);
-  if (seconds.size() != (n + block - 1) / block) return;
-  for (std::size_t b = 0; b < seconds.size(); ++b) {
-    const std::size_t lo = b * block, hi = std::min(n, lo + block);
-    std::size_t own = 0;
-    for (std::size_t i = lo; i < hi; ++i) own += halo_[i] == 0 ? 1 : 0;
-    if (own == 0) continue;
-    const auto each = static_cast<std::uint64_t>(1e9 * seconds[b] / static_cast<double>(own)) + 1;
-    for (std::size_t i = lo; i < hi; ++i)
-      if (halo_[i] == 0) column_ns_[static_cast<std::size_t>(column_of(i))] += each;
-  }
 }
 
 // From the whole store (set-up, a checkpoint read, a health check on the
@@ -361,7 +332,6 @@ void Simulation<Dim>::gather_halo_in_place() {
   template void Simulation<D>::drop_halo();                          \
   template void Simulation<D>::assemble();                           \
   template void Simulation<D>::disperse();                           \
-  template void Simulation<D>::time_columns();                       \
   template std::vector<std::vector<std::uint32_t>> Simulation<D>::neighbour_lists(std::vector<std::uint32_t>&);
 DAMSPH_DECOMPOSITION(2)
 DAMSPH_DECOMPOSITION(3)

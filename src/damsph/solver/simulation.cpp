@@ -204,7 +204,6 @@ RateLimits Simulation<Dim>::evaluate_rates(bool keep_step_state) {
     pass_max_seconds_ -= least[2];
     pass_mean_seconds_ += sums[1].value() / ranks_.size;
     l.thermal_rate = sums[0].value();
-    time_columns();
     if (!hold_halo_) drop_halo();
     exchange_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   } else if (ranks_.size > 1) {

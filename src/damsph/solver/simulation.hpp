@@ -263,10 +263,6 @@ class Simulation {
   std::int64_t halo_fluid_ = 0, halo_walls_ = 0;  // columns of halo, fluid and walls
   std::vector<std::uint8_t> halo_;                // per particle of a pass: a neighbour only
   std::vector<std::int64_t> columns_;             // each particle's cell column, from rebalance()
-  // The last pass's time in each column of this rank's slab, ns (its blocks'
-  // times shared out over their own particles): what the slabs balance.
-  std::vector<std::uint64_t> column_ns_;
-  void time_columns();
   std::size_t halo_count_ = 0, migrated_ = 0;
   bool hold_halo_ = false;  // the next evaluation keeps its halo (floating bodies' loads)
   std::int64_t column_of(std::size_t i) const;
