@@ -157,6 +157,20 @@ int mpi_count(std::size_t n) {
     throw std::length_error("exchange: more bytes than MPI counts hold");
   return static_cast<int>(n);
 }
+
+// The displacements of parts of `counts` bytes laid end to end, each part's
+// range, and the total.
+std::size_t lay_out(const std::vector<int>& counts, std::vector<int>& displs, std::vector<IndexRange>& parts) {
+  displs.resize(counts.size());
+  parts.assign(counts.size(), {});
+  std::size_t total = 0;
+  for (std::size_t r = 0; r < counts.size(); ++r) {
+    displs[r] = mpi_count(total);
+    parts[r] = {total, total + static_cast<std::size_t>(counts[r])};
+    total += static_cast<std::size_t>(counts[r]);
+  }
+  return total;
+}
 }  // namespace
 
 std::vector<std::byte> Ranks::exchange(const std::vector<std::vector<std::byte>>& send,
@@ -179,14 +193,7 @@ std::vector<std::byte> Ranks::exchange(const std::vector<std::vector<std::byte>>
   for (std::size_t r = 0; r < n; ++r)
     std::copy(send[r].begin(), send[r].end(), flat.begin() + static_cast<std::ptrdiff_t>(sdispl[r]));
   MPI_Alltoall(scount.data(), 1, MPI_INT, rcount.data(), 1, MPI_INT, MPI_COMM_WORLD);
-  parts.assign(n, {});
-  std::size_t got = 0;
-  for (std::size_t r = 0; r < n; ++r) {
-    rdispl[r] = mpi_count(got);
-    parts[r] = {got, got + static_cast<std::size_t>(rcount[r])};
-    got += static_cast<std::size_t>(rcount[r]);
-  }
-  out_buf.resize(got);
+  out_buf.resize(lay_out(rcount, rdispl, parts));
   MPI_Alltoallv(flat.data(), scount.data(), sdispl.data(), MPI_BYTE, out_buf.data(), rcount.data(), rdispl.data(),
                 MPI_BYTE, MPI_COMM_WORLD);
   return out_buf;
@@ -209,14 +216,7 @@ std::vector<std::byte> Ranks::allgather(std::span<const std::byte> mine, std::ve
   const int count = mpi_count(mine.size());
   std::vector<int> counts(n), displs(n);
   MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
-  parts.assign(n, {});
-  std::size_t total = 0;
-  for (std::size_t r = 0; r < n; ++r) {
-    displs[r] = mpi_count(total);
-    parts[r] = {total, total + static_cast<std::size_t>(counts[r])};
-    total += static_cast<std::size_t>(counts[r]);
-  }
-  std::vector<std::byte> out(total);
+  std::vector<std::byte> out(lay_out(counts, displs, parts));
   MPI_Allgatherv(mine.data(), count, MPI_BYTE, out.data(), counts.data(), displs.data(), MPI_BYTE, MPI_COMM_WORLD);
   return out;
 }
