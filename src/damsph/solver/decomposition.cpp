@@ -272,14 +272,9 @@ void Simulation<Dim>::disperse() {
 template <int Dim>
 std::vector<std::vector<std::uint32_t>> Simulation<Dim>::neighbour_lists(std::vector<std::uint32_t>& ids) {
   if (whole_) throw std::logic_error("neighbour_lists: the whole store is out (disperse() first)");
-  if (decomposed_) redistribute();
   sort_by_cell(true);
   rates_valid_ = false;
   auto& P = *P_;
-  if (decomposed_) {
-    halo_.resize(P.size());
-    for (std::size_t i = 0; i < P.size(); ++i) halo_[i] = owner_of(column_of(i)) != ranks_.rank ? 1 : 0;
-  }
   const PositionsView<Dim> X = P.positions();
   std::vector<std::vector<std::uint32_t>> lists;
   ids.clear();
@@ -317,8 +312,15 @@ void Simulation<Dim>::gather_halo_in_place() {
     for (std::size_t k = 0; k < n; ++k) keys[k] = keys_[order[k]];
     keys_.swap(keys);
   }
-  halo_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) halo_[i] = owner_of(column_of(i)) != ranks_.rank ? 1 : 0;
+  mark_halo();
+}
+
+// halo_: which particles of the store are another rank's (by their column
+// now, as the last redistribute() placed them).
+template <int Dim>
+void Simulation<Dim>::mark_halo() {
+  halo_.resize(P_->size());
+  for (std::size_t i = 0; i < P_->size(); ++i) halo_[i] = owner_of(column_of(i)) != ranks_.rank ? 1 : 0;
 }
 
 #define DAMSPH_DECOMPOSITION(D)                                      \
@@ -330,6 +332,7 @@ void Simulation<Dim>::gather_halo_in_place() {
   template void Simulation<D>::redistribute(bool);                   \
   template void Simulation<D>::gather_halo_in_place();               \
   template void Simulation<D>::drop_halo();                          \
+  template void Simulation<D>::mark_halo();                          \
   template void Simulation<D>::assemble();                           \
   template void Simulation<D>::disperse();                           \
   template std::vector<std::vector<std::uint32_t>> Simulation<D>::neighbour_lists(std::vector<std::uint32_t>&);

@@ -143,6 +143,7 @@ double Simulation<Dim>::bytes_per_particle() const {
 // particles are, not on which rank held them before.
 template <int Dim>
 void Simulation<Dim>::sort_by_cell(bool keep_step_state) {
+  if (decomposed_) redistribute();  // the migration and the halo first
   const PositionsView<Dim> X = P_->positions();
   cells_.build(X, perm_, cell_scratch_, P_->kind, &P_->threads);
   cells_.order_cells_by(P_->id, perm_);
@@ -153,6 +154,7 @@ void Simulation<Dim>::sort_by_cell(bool keep_step_state) {
       keys_[k] = (std::uint64_t{cell_scratch_[perm_[k]]} << 32) | P_->id[perm_[k]];
   }
   P_->registry.apply_permutation(perm_, keep_step_state, &cell_scratch_, &P_->threads);
+  if (decomposed_) mark_halo();
 }
 
 template <int Dim>
@@ -169,7 +171,6 @@ int Simulation<Dim>::evaluations_per_step() const {
 template <int Dim>
 RateLimits Simulation<Dim>::evaluate_rates(bool keep_step_state) {
   if (whole_) throw std::logic_error("evaluate_rates: the whole store is out (disperse() first)");
-  if (decomposed_) redistribute();
   sort_by_cell(keep_step_state);
   ++evaluations_;
   rates_valid_ = true;
@@ -177,8 +178,6 @@ RateLimits Simulation<Dim>::evaluate_rates(bool keep_step_state) {
     // The pass computes this rank's particles only; the halo is there as
     // their neighbours (and for the passes before the rates: wall states,
     // corrections) and leaves right after it.
-    halo_.resize(P_->size());
-    for (std::size_t i = 0; i < P_->size(); ++i) halo_[i] = owner_of(column_of(i)) != ranks_.rank ? 1 : 0;
     pass_heat_ = ExactSum{};
     rate_params_.blocks = RateBlocks{0, std::numeric_limits<std::size_t>::max(), halo_, &pass_heat_};
   } else if (ranks_.size > 1) {
@@ -659,14 +658,7 @@ void Simulation<Dim>::apply_density_filter() {
   const bool history = std::visit([](const auto& i) { return i.keeps_history; }, integrator_);
   rates_valid_ = false;
   const FilterKind kind = cfg_.physics.density_filter.model == FilterModel::Mls ? FilterKind::Mls : FilterKind::Shepard;
-  if (decomposed_) {
-    redistribute();
-    sort_by_cell(history);
-    halo_.resize(P_->size());
-    for (std::size_t i = 0; i < P_->size(); ++i) halo_[i] = owner_of(column_of(i)) != ranks_.rank ? 1 : 0;
-  } else {
-    sort_by_cell(history);
-  }
+  sort_by_cell(history);
   // p is transient (refreshed before it is read): a free buffer for the filter.
   std::visit([&](const auto& kernel) { filter_density<Dim>(*P_, cells_, kernel, kind, P_->p); }, kernel_);
   if (decomposed_) drop_halo();

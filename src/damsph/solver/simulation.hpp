@@ -204,6 +204,7 @@ class Simulation {
   // Whether cells_ bins the store as it is ordered now: set by every sort,
   // cleared by sampling, which bins into the same grid (see IndexCells).
   bool cells_match_store_ = false;
+  // Decomposed: with the migration and the halo before, halo_ after.
   void sort_by_cell(bool keep_step_state);
   // Output sampling's neighbour index (over cells_' grid and the sort
   // buffers) and its own work space (see boundary_forces).
@@ -273,6 +274,7 @@ class Simulation {
   void redistribute(bool carry_keys = false);
   void gather_halo_in_place();
   void drop_halo();
+  void mark_halo();
   // check_health's work; scan_only: only whether anything is to be removed
   // or unhealthy here (into trouble), nothing changed.
   std::optional<Instability> check_health_impl(bool scan_only, bool& trouble);
