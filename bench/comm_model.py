@@ -7,12 +7,13 @@ all-gathers the rates (1 + dim values a particle without XSPH).
 Stage 2 (the design of docs/mpi.md): a rank holds its region's P particles
 and a halo of the particles within 2h of its faces from its neighbours,
 exchanged before each rate pass; particles that cross move once a step; the
-time step is one all-reduce. "cube" subdomains are the design's (a
-partition in every direction); "slabs" are what is built
-(`--decomposition space`: slabs along x, the halo a slab's whole section on
-each face), in a domain that grows in every direction with the ranks
-(a cube of R P particles) and in a flume that grows in length only (its
-section that of one rank's cube).
+time step is one all-reduce. "cube" subdomains are what
+`--decomposition space` builds (a recursive bisection across the widest
+spread at each level, so near-cubic regions); "slabs" are what it built
+until 2026-12-22 (slabs along x, the halo a slab's whole section on each
+face), in a domain that grows in every direction with the ranks (a cube of
+R P particles) and in a flume that grows in length only (its section that
+of one rank's cube).
 
 The per-particle costs default to bench/weak_scaling.sh's one-rank runs on
 this project's 2-core machine (one thread, per particle-step); the network to

@@ -10,7 +10,7 @@
 # over the whole run (summary.json particle_force_evaluations_per_second:
 # start-up, MPI's included) and over the steps alone (step_seconds: what a
 # long run sees), then the medians. CASES picks a subset; DECOMPOSITION=space
-# runs the ranks decomposed (each its slab and a halo) instead of replicated.
+# runs the ranks decomposed (each its region and a halo) instead of replicated.
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"

@@ -18,7 +18,7 @@
 # (ideal: 1), and what stage 1's model of the compute alone
 # predicts from the one-rank run (docs/mpi.md, "Weak scaling"). CASES (2d,
 # 3d) picks one; DECOMPOSITION=space runs the ranks decomposed (stage 2:
-# each its slab and a halo; "rest" is then each rank's own part's).
+# each its region and a halo; "rest" is then each rank's own part's).
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"

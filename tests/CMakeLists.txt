@@ -22,7 +22,8 @@ damsph_test(unit_tests unit
   unit/test_kernel_correction.cpp unit/test_obstacles.cpp unit/test_stl.cpp
   unit/test_water_level.cpp unit/test_floating.cpp unit/test_repulsive.cpp unit/test_pair_terms.cpp
   unit/test_memory.cpp unit/test_leaks.cpp unit/test_vtu.cpp unit/test_checks.cpp unit/test_walls.cpp
-  unit/test_shifting.cpp unit/test_thread_ranges.cpp unit/test_exact_sum.cpp)
+  unit/test_shifting.cpp unit/test_thread_ranges.cpp unit/test_exact_sum.cpp
+  unit/test_bisection.cpp)
 damsph_test(regression_tests regression
   regression/test_still_water.cpp regression/test_determinism.cpp regression/test_cli.cpp
   regression/test_cases.cpp regression/test_numerics.cpp regression/test_moving_gate.cpp

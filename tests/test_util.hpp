@@ -143,10 +143,36 @@ inline FramePart read_frame_part(const std::filesystem::path& file) {
   return part;
 }
 
+// A frame part's particles in id order (every array permuted alike; the
+// points' count from "Points", three doubles a point): pieces written by
+// the ranks of a decomposed run hold their slabs, in another order than
+// one rank's store.
+inline FramePart by_id(FramePart part) {
+  const auto ids = part.arrays.find("id");
+  const auto points = part.arrays.find("Points");
+  if (ids == part.arrays.end() || points == part.arrays.end()) return part;
+  const std::size_t n = points->second.size() / (3 * sizeof(double));
+  if (n == 0 || ids->second.size() != n * sizeof(std::uint32_t)) return part;
+  std::vector<std::uint32_t> id(n);
+  std::memcpy(id.data(), ids->second.data(), ids->second.size());
+  std::vector<std::size_t> order(n);
+  for (std::size_t k = 0; k < n; ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
+  for (auto& [name, bytes] : part.arrays) {
+    if (bytes.size() % n != 0) continue;
+    const std::size_t rec = bytes.size() / n;
+    std::string sorted(bytes.size(), '\0');
+    for (std::size_t k = 0; k < n; ++k) sorted.replace(k * rec, rec, bytes, order[k] * rec, rec);
+    bytes.swap(sorted);
+  }
+  return part;
+}
+
 // The frames of two run folders hold the same particles with the same bits:
 // the same timesteps and parts in frames.pvd, each part's time and point
-// arrays equal, whether a part is one .vtu or a .pvtu of pieces (a run on
-// several ranks); returns how many parts were compared.
+// arrays equal particle by particle (by id), whether a part is one .vtu or
+// a .pvtu of pieces (a run on several ranks); returns how many parts were
+// compared.
 inline std::size_t expect_same_frames(const std::filesystem::path& a, const std::filesystem::path& b) {
   auto series = [](const std::filesystem::path& run) {
     std::vector<std::pair<std::string, std::string>> v;  // (timestep + part name, file)
@@ -159,7 +185,7 @@ inline std::size_t expect_same_frames(const std::filesystem::path& a, const std:
   std::size_t n = 0;
   for (std::size_t k = 0; k < std::min(sa.size(), sb.size()); ++k) {
     EXPECT_EQ(sa[k].first, sb[k].first) << "frames.pvd entry " << k;
-    const FramePart pa = read_frame_part(a / sa[k].second), pb = read_frame_part(b / sb[k].second);
+    const FramePart pa = by_id(read_frame_part(a / sa[k].second)), pb = by_id(read_frame_part(b / sb[k].second));
     EXPECT_FALSE(pa.arrays.empty()) << sa[k].second << " in " << a << " holds no arrays";
     EXPECT_EQ(pa.time, pb.time) << sa[k].second;
     EXPECT_TRUE(pa.arrays == pb.arrays) << sa[k].second << " in " << a << " and " << sb[k].second << " in " << b

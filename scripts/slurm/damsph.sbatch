@@ -3,7 +3,7 @@
 # each MPI rank holds the whole particle store and computes a share of the
 # rate pass, so give every rank the memory of the whole run (`damsph check
 # CASE` prints the estimate) and its cores as OpenMP threads. With
-# DECOMPOSITION=space each rank steps its own slab of space and a halo (the
+# DECOMPOSITION=space each rank steps its own region of space and a halo (the
 # same results; the set-up and each output still hold the whole store).
 #
 #   sbatch scripts/slurm/damsph.sbatch CASE.toml OUT [--set KEY=VALUE ...]

@@ -26,7 +26,7 @@ using Lists = std::map<std::uint32_t, std::vector<std::uint32_t>>;
 
 template <int Dim>
 Lists lists_after(const damsph::CaseConfig& c, long steps, bool decompose, const damsph::Ranks& ranks,
-                  std::size_t& halo) {
+                  std::size_t& halo, std::string& cuts) {
   damsph::Simulation<Dim> sim(c);
   if (decompose) sim.decompose();
   for (long s = 0; s < steps; ++s) {
@@ -39,6 +39,7 @@ Lists lists_after(const damsph::CaseConfig& c, long steps, bool decompose, const
   std::vector<std::uint32_t> ids;
   const auto lists = sim.neighbour_lists(ids);
   halo = sim.last_halo_count();
+  cuts = sim.partition().cuts();
   // Every rank's lists to every rank: id, count, neighbour ids.
   std::vector<std::uint32_t> flat;
   for (std::size_t k = 0; k < ids.size(); ++k) {
@@ -70,8 +71,9 @@ template <int Dim>
 int check(const damsph::CaseConfig& c, long steps) {
   const auto ranks = damsph::Ranks::world();
   std::size_t halo = 0, unused = 0;
-  const Lists part = lists_after<Dim>(c, steps, true, ranks, halo);
-  const Lists whole = lists_after<Dim>(c, steps, false, ranks, unused);
+  std::string cuts, none;
+  const Lists part = lists_after<Dim>(c, steps, true, ranks, halo, cuts);
+  const Lists whole = lists_after<Dim>(c, steps, false, ranks, unused, none);
   int bad = 0;
   if (part.size() != whole.size()) {
     std::fprintf(stderr, "%zu particles on the ranks, %zu in the whole store\n", part.size(), whole.size());
@@ -89,8 +91,8 @@ int check(const damsph::CaseConfig& c, long steps) {
     }
   }
   if (ranks.root())
-    std::printf("%zu particles, %zu neighbour pairs, %zu halo particles on rank 0, %d lists differ\n", whole.size(),
-                pairs, halo, bad);
+    std::printf("%zu particles, %zu neighbour pairs, %zu halo particles on rank 0, %d lists differ; cuts across %s\n",
+                whole.size(), pairs, halo, bad, cuts.c_str());
   return bad == 0 ? 0 : 1;
 }
 }  // namespace

@@ -258,7 +258,9 @@ TEST(MpiDecomposed, Obstacle3dMdbcSameBitsOn3Ranks) {
 // moving, particles migrated), each particle's neighbour list on its rank,
 // with the halo, is the one-rank list, id for id and in order; every
 // particle on exactly one rank (tests/mpi/halo_check.cpp). 2D with mDBC
-// (the deep fluid halo) on 3 ranks, 3D with an obstacle on 4.
+// (the deep fluid halo) on 3 ranks, 3D with an obstacle on 4 and 8, where
+// the bisection cuts across more than one axis (the halo then reaches
+// across edges and corners of the regions).
 TEST(MpiDecomposed, HaloHoldsEveryNeighbourOfEveryParticle) {
   SKIP_WITHOUT_MPI();
   const auto dir = damsph::test::temp_dir("mpi_dd_halo");
@@ -272,6 +274,12 @@ TEST(MpiDecomposed, HaloHoldsEveryNeighbourOfEveryParticle) {
   res = sh("$M -np 4" + check + box.string() + " 40 --set time.end=1");
   ASSERT_EQ(res.code, 0) << res.output;
   EXPECT_NE(res.output.find(" 0 lists differ"), std::string::npos) << res.output;
+  EXPECT_NE(res.output.find("cuts across x, z"), std::string::npos) << res.output;
+  res = sh("$M -np 8" + check + box.string() + " 40 --set time.end=1");
+  ASSERT_EQ(res.code, 0) << res.output;
+  EXPECT_NE(res.output.find(" 0 lists differ"), std::string::npos) << res.output;
+  const auto cuts = res.output.substr(res.output.find("cuts across"));
+  for (const char* axis : {"x", "y", "z"}) EXPECT_NE(cuts.find(axis), std::string::npos) << res.output;
   fs::remove_all(dir);
 }
 

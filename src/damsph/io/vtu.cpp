@@ -40,7 +40,10 @@ Array real_array(const std::string& name, const std::vector<std::vector<Real>*>&
 struct Pick {
   ParticleSet which;
   const std::vector<std::uint8_t>& kind;
+  std::span<const std::uint8_t> skip;
+  bool every() const { return which == ParticleSet::All && skip.empty(); }
   bool operator()(std::size_t i) const {
+    if (!skip.empty() && skip[i] != 0) return false;
     if (which == ParticleSet::All) return true;
     return (kind[i] == static_cast<std::uint8_t>(Kind::Fluid)) == (which == ParticleSet::Fluid);
   }
@@ -69,7 +72,7 @@ std::size_t fill_stored(const Array& a, const Pick& pick, std::size_t i0, std::s
     return static_cast<std::size_t>(reinterpret_cast<char*>(o) - out);
   }
   const auto* src = static_cast<const char*>(a.raw);
-  if (pick.which == ParticleSet::All) {
+  if (pick.every()) {
     std::memcpy(out, src + i0 * a.value_bytes, (i1 - i0) * a.value_bytes);
     return (i1 - i0) * a.value_bytes;
   }
@@ -204,8 +207,9 @@ std::vector<Array> point_arrays(const Particles<Dim>& P) {
 
 template <int Dim>
 void write_vtu(const std::filesystem::path& path, const Particles<Dim>& P, double time, ParticleSet which,
-               VtuPiece piece) {
-  const Pick pick{which, P.kind};
+               VtuPiece piece, std::span<const std::uint8_t> skip) {
+  if (!skip.empty() && skip.size() != P.size()) throw std::logic_error("write_vtu: a skip flag a particle");
+  const Pick pick{which, P.kind, skip};
   const StoreRange range = piece_range(pick, P.size(), piece);
   const std::size_t n = range.n;  // points in this file
   const std::vector<Array> points = point_arrays(P);
@@ -276,8 +280,10 @@ void PvdSeries::add(double time, std::vector<PvdPart> parts) {
   write_file_atomic(pvd_, s);
 }
 
-template void write_vtu<2>(const std::filesystem::path&, const Particles<2>&, double, ParticleSet, VtuPiece);
-template void write_vtu<3>(const std::filesystem::path&, const Particles<3>&, double, ParticleSet, VtuPiece);
+template void write_vtu<2>(const std::filesystem::path&, const Particles<2>&, double, ParticleSet, VtuPiece,
+                           std::span<const std::uint8_t>);
+template void write_vtu<3>(const std::filesystem::path&, const Particles<3>&, double, ParticleSet, VtuPiece,
+                           std::span<const std::uint8_t>);
 template void write_pvtu<2>(const std::filesystem::path&, const Particles<2>&, const std::vector<std::string>&);
 template void write_pvtu<3>(const std::filesystem::path&, const Particles<3>&, const std::vector<std::string>&);
 

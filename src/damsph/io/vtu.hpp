@@ -9,7 +9,9 @@
 // rank writing its own piece.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,10 +35,11 @@ struct VtuPiece {
 // Writes the particles of `which` (or one piece of them) to `path` (via a
 // temporary name and a rename, so a reader never sees half a file),
 // streaming the arrays through a small buffer and picking the particles as
-// it goes: memory use does not grow with the particle count.
+// it goes: memory use does not grow with the particle count. `skip` (empty,
+// or one flag a particle) leaves the flagged particles out of the set.
 template <int Dim>
 void write_vtu(const std::filesystem::path& path, const Particles<Dim>& P, double time,
-               ParticleSet which = ParticleSet::All, VtuPiece piece = {});
+               ParticleSet which = ParticleSet::All, VtuPiece piece = {}, std::span<const std::uint8_t> skip = {});
 
 // The parallel file (.pvtu) of a set written as pieces: the arrays' names,
 // types and components (those write_vtu writes for this store) and the

@@ -67,8 +67,11 @@ class CellList {
   bool split_by_kind() const { return groups_ == 2; }
 
   std::int64_t cell_coord(Real x, int d) const {
-    const auto c = static_cast<std::int64_t>(std::floor((x - lo_[d]) * inv_cell_));
-    return std::clamp<std::int64_t>(c, 0, n_[d] - 1);
+    // Clamped to the grid; truncation is the floor above 0, and below it
+    // both give cell 0 (no libm call in a portable build).
+    const Real t = (x - lo_[d]) * inv_cell_;
+    if (!(t > 0)) return 0;
+    return static_cast<std::int64_t>(std::min(t, static_cast<Real>(n_[d] - 1)));
   }
 
   std::size_t cell_of(const PositionsView<Dim>& x, std::size_t i) const {

@@ -94,11 +94,14 @@ std::vector<fs::path> frame_files_from(const fs::path& out, std::size_t k) {
 
 template <int Dim>
 void write_frame_pieces(Simulation<Dim>& sim, const fs::path& out, std::size_t k, VtuPiece piece) {
-  sim.refresh_pressure();
   const fs::path dir = out / "frames";
-  write_vtu<Dim>(dir / piece_file("fluid", k, piece.index), sim.particles(), sim.time(), ParticleSet::Fluid, piece);
-  sim.with_wall_state([&] {
-    write_vtu<Dim>(dir / piece_file("walls", k, piece.index), sim.particles(), sim.time(), ParticleSet::Walls, piece);
+  // A rank's part (decomposed) is its piece whole; the whole store is split.
+  const VtuPiece split = sim.holds_part() ? VtuPiece{} : piece;
+  sim.with_wall_state([&](std::span<const std::uint8_t> skip) {
+    write_vtu<Dim>(dir / piece_file("fluid", k, piece.index), sim.particles(), sim.time(), ParticleSet::Fluid, split,
+                   skip);
+    write_vtu<Dim>(dir / piece_file("walls", k, piece.index), sim.particles(), sim.time(), ParticleSet::Walls, split,
+                   skip);
   });
 }
 
@@ -316,9 +319,10 @@ void RunWriters<Dim>::frame(Simulation<Dim>& sim, std::size_t pieces) {
       write_pvtu<Dim>(out_ / parts[b].file, sim.particles(), files);
     }
   } else {
-    sim.refresh_pressure();
-    write_vtu<Dim>(out_ / parts[0].file, sim.particles(), sim.time(), ParticleSet::Fluid);
-    sim.with_wall_state([&] { write_vtu<Dim>(out_ / parts[1].file, sim.particles(), sim.time(), ParticleSet::Walls); });
+    sim.with_wall_state([&](std::span<const std::uint8_t>) {
+      write_vtu<Dim>(out_ / parts[0].file, sim.particles(), sim.time(), ParticleSet::Fluid);
+      write_vtu<Dim>(out_ / parts[1].file, sim.particles(), sim.time(), ParticleSet::Walls);
+    });
   }
   pvd_.add(sim.time(), std::move(parts));
   frame_times_.push_back(sim.time());

@@ -50,7 +50,8 @@ std::vector<PvdPart> frame_parts_on_disk(const std::filesystem::path& out, std::
 std::vector<std::filesystem::path> frame_files_from(const std::filesystem::path& out, std::size_t k);
 
 // This rank's piece of both parts of frame k, on every rank of a run on
-// several ranks; the first rank's RunWriters::frame then lists the pieces.
+// several ranks: `piece` of the whole store, or decomposed this rank's own
+// part; the first rank's RunWriters::frame then lists the pieces.
 template <int Dim>
 void write_frame_pieces(Simulation<Dim>& sim, const std::filesystem::path& out, std::size_t k, VtuPiece piece);
 

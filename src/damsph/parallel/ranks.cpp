@@ -207,6 +207,20 @@ void Ranks::broadcast(std::vector<std::byte>& data, int root) const {
   MPI_Bcast(data.data(), mpi_count(data.size()), MPI_BYTE, root, MPI_COMM_WORLD);
 }
 
+void Ranks::send(std::span<const std::byte> data, int to) const {
+  auto count = static_cast<std::uint64_t>(data.size());
+  MPI_Send(&count, 1, MPI_UINT64_T, to, 0, MPI_COMM_WORLD);
+  MPI_Send(data.data(), mpi_count(data.size()), MPI_BYTE, to, 0, MPI_COMM_WORLD);
+}
+
+std::vector<std::byte> Ranks::receive(int from) const {
+  std::uint64_t count = 0;
+  MPI_Recv(&count, 1, MPI_UINT64_T, from, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  std::vector<std::byte> data(count);
+  MPI_Recv(data.data(), mpi_count(data.size()), MPI_BYTE, from, 0, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return data;
+}
+
 std::vector<std::byte> Ranks::allgather(std::span<const std::byte> mine, std::vector<IndexRange>& parts) const {
   const auto n = static_cast<std::size_t>(size);
   if (size == 1) {
@@ -251,6 +265,8 @@ std::vector<std::byte> Ranks::exchange(const std::vector<std::vector<std::byte>>
   return send.at(0);
 }
 void Ranks::broadcast(std::vector<std::byte>&, int) const {}
+void Ranks::send(std::span<const std::byte>, int) const { throw std::logic_error("send: one rank only"); }
+std::vector<std::byte> Ranks::receive(int) const { throw std::logic_error("receive: one rank only"); }
 std::vector<std::byte> Ranks::allgather(std::span<const std::byte> mine, std::vector<IndexRange>& parts) const {
   parts.assign(1, {0, mine.size()});
   return {mine.begin(), mine.end()};

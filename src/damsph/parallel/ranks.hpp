@@ -78,6 +78,10 @@ struct Ranks {
                                   std::vector<IndexRange>& parts) const;
   // `data` of rank `root` on every rank (resized to it).
   void broadcast(std::vector<std::byte>& data, int root) const;
+  // Point to point: rank `to`'s receive(from) returns what rank `from` sent
+  // it with send(data, to).
+  void send(std::span<const std::byte> data, int to) const;
+  std::vector<std::byte> receive(int from) const;
   // Every rank's `mine`, concatenated in rank order, on every rank, with
   // each rank's range.
   std::vector<std::byte> allgather(std::span<const std::byte> mine, std::vector<IndexRange>& parts) const;

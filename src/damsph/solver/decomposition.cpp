@@ -1,18 +1,18 @@
 // Stage 2 of several ranks: domain decomposition (Simulation::decompose(),
 // docs/mpi.md).
 //
-// Space is cut into slabs of whole cell columns along x (the dam break's
-// direction of travel), one a rank, balanced by the cost of their particles
-// (a fluid particle 8, a wall particle 1) at every pass. (Balancing the
-// passes' measured times instead was tried: docs/mpi.md.) Before each
-// neighbour pass a rank sends the particles that crossed into another's
-// slab (migration) and then copies of its particles within reach of
-// another's slab (the halo: halo_fluid_ columns for fluid particles,
-// halo_walls_ for walls); after the pass the halo goes. The halo is whole
-// cells, every particle of a kind in the columns where a pass reads that
-// kind (the cell list bins fluid and walls apart), so each cell's run in the
-// sorted store (by cell, then id) is the one-rank run: the same candidates
-// in the same order, the same sums.
+// Space is cut into regions of whole cells, one a rank, by recursive
+// coordinate bisection of the cell grid (parallel/bisection.hpp), balanced
+// by the cost of their particles (a fluid particle 8, a wall particle 1) at
+// every pass. (Balancing the passes' measured times instead was tried:
+// docs/mpi.md.) Before each neighbour pass a rank sends the particles that
+// crossed into another's region (migration) and then copies of its
+// particles within reach of another's region (the halo: within halo_fluid_
+// cells along every axis for fluid particles, halo_walls_ for walls); after
+// the pass the halo goes. The halo is whole cells, every particle of a kind
+// in the cells where a pass reads that kind (the cell list bins fluid and
+// walls apart), so each cell's run in the sorted store (by cell, then id) is
+// the one-rank run: the same candidates in the same order, the same sums.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -27,20 +27,16 @@
 namespace damsph {
 
 template <int Dim>
-std::int64_t Simulation<Dim>::column_of(std::size_t i) const {
-  return cells_.cell_coord(P_->x[0][i], 0);
-}
-
-template <int Dim>
-int Simulation<Dim>::owner_of(std::int64_t column) const {
-  const auto it = std::upper_bound(slab_.begin(), slab_.end(), column);
-  return static_cast<int>(it - slab_.begin()) - 1;
+typename Bisection<Dim>::Cell Simulation<Dim>::cell_of(std::size_t i) const {
+  typename Bisection<Dim>::Cell c;
+  for (int d = 0; d < Dim; ++d) c[d] = static_cast<std::int32_t>(cells_.cell_coord(P_->x[d][i], d));
+  return c;
 }
 
 template <int Dim>
 void Simulation<Dim>::decompose() {
   if (decomposed_) return;
-  // How far a pass reads, in columns: a query spans q = split() each way.
+  // How far a pass reads, in cells: a query spans q = split() each way.
   // The kernel correction and the SPS stresses give each particle values
   // from its own neighbours, which its neighbours read: two queries, walls
   // and fluid. mDBC gives each wall particle read by the rates (one query,
@@ -70,37 +66,38 @@ void Simulation<Dim>::decompose() {
   keep_own_part();
 }
 
-// Each particle's column into columns_, then slab r: columns [slab_[r],
-// slab_[r + 1]), split by the particles' cost (integers: every rank gets the
-// same slabs). reduce: this rank holds its part only, so the columns' costs
+// Each particle's cell into cells_of_, the regions cut by the particles'
+// cost (integers: every rank gets the same tree), each particle's rank into
+// owners_. reduce: this rank holds its part only, so the costs
 // are summed over the ranks.
 template <int Dim>
 void Simulation<Dim>::rebalance(bool reduce) {
-  columns_.resize(P_->size());
-  for (std::size_t i = 0; i < P_->size(); ++i) columns_[i] = column_of(i);
-  if (frozen_split_ && !slab_.empty()) return;
+  const std::size_t n = P_->size();
+  cells_of_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) cells_of_[i] = cell_of(i);
+  if (frozen_split_ && split_built_) {
+    owners_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) owners_[i] = bisection_.owner(cells_of_[i]);
+    return;
+  }
   const auto t0 = std::chrono::steady_clock::now();
-  const auto columns = static_cast<std::size_t>(cells_.cells_along(0));
-  std::vector<std::uint64_t> cost(columns, 0);
-  for (std::size_t i = 0; i < P_->size(); ++i) cost[static_cast<std::size_t>(columns_[i])] += P_->is_fluid(i) ? 8 : 1;
-  if (reduce) ranks_.sum(cost);
-  const std::vector<std::size_t> weights(cost.begin(), cost.end());
-  const auto parts = split_balanced(weights, ranks_.size);
-  slab_.resize(parts.size() + 1);
-  for (std::size_t r = 0; r < parts.size(); ++r) slab_[r] = static_cast<std::int64_t>(parts[r].lo);
-  slab_.back() = static_cast<std::int64_t>(columns);
+  typename Bisection<Dim>::Cell extent;
+  for (int d = 0; d < Dim; ++d) extent[d] = static_cast<std::int32_t>(cells_.cells_along(d));
+  const auto cost = [&](std::size_t i) { return P_->is_fluid(i) ? 8 : 1; };
+  bisection_ = Bisection<Dim>::build(cells_of_, cost, extent, ranks_.size, reduce ? &ranks_ : nullptr, &owners_);
+  split_built_ = true;
   split_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // From the whole store (set-up, a checkpoint read, a health check on the
-// whole): this rank keeps the particles of its slab, keyed by their place.
+// whole): this rank keeps the particles of its region, keyed by their place.
 template <int Dim>
 void Simulation<Dim>::keep_own_part() {
   auto& P = *P_;
   rebalance(false);
   std::vector<std::uint32_t> keep;
   for (std::size_t i = 0; i < P.size(); ++i)
-    if (owner_of(columns_[i]) == ranks_.rank) keep.push_back(static_cast<std::uint32_t>(i));
+    if (owners_[i] == ranks_.rank) keep.push_back(static_cast<std::uint32_t>(i));
   keys_.assign(keep.begin(), keep.end());
   P.registry.compact(keep);
   P.registry.shrink_to_fit();  // the whole store's memory goes
@@ -149,15 +146,15 @@ void Simulation<Dim>::redistribute(bool carry_keys) {
     return keys;
   };
   rebalance(true);
-  // Migration: each particle to the rank whose slab it is in now.
+  // Migration: each particle to the rank whose region it is in now.
   std::vector<std::vector<std::uint32_t>> to(ranks);
   std::vector<std::uint32_t> stay;
-  std::vector<std::int64_t> columns;  // of the particles that stay, then of those that arrive
+  std::vector<typename Bisection<Dim>::Cell> cells;  // of the particles that stay, then of those that arrive
   for (std::size_t i = 0; i < P.size(); ++i) {
-    const auto r = static_cast<std::size_t>(owner_of(columns_[i]));
+    const auto r = static_cast<std::size_t>(owners_[i]);
     if (r == me) {
       stay.push_back(static_cast<std::uint32_t>(i));
-      columns.push_back(columns_[i]);
+      cells.push_back(cells_of_[i]);
     } else {
       to[r].push_back(static_cast<std::uint32_t>(i));
     }
@@ -176,23 +173,20 @@ void Simulation<Dim>::redistribute(bool carry_keys) {
   if (stay.size() != P.size()) P.registry.compact(stay);
   const std::size_t arrived = append(P, got, parts);
   migrated_ += arrived;
-  for (std::size_t i = P.size() - arrived; i < P.size(); ++i) columns.push_back(column_of(i));
-  // The halo: copies of the particles within reach of another rank's slab,
-  // for its passes. Only the columns that near: a slab's own
-  // particles lie in [slab_[me], slab_[me + 1]).
+  for (std::size_t i = P.size() - arrived; i < P.size(); ++i) cells.push_back(cell_of(i));
+  // The halo: copies of the particles within reach of another rank's
+  // region (its cells within H along every axis), for its passes.
   for (std::size_t q = 0; q < ranks; ++q) {
     to[q].clear();
     send[q].clear();
   }
-  const std::int64_t my_lo = slab_[me], my_hi = slab_[me + 1];
+  std::vector<int> near;
   for (std::size_t i = 0; i < P.size(); ++i) {
-    const std::int64_t c = columns[i], H = P.is_fluid(i) ? halo_fluid_ : halo_walls_;
-    if (c - my_lo >= H && my_hi - 1 - c >= H) continue;  // inside, far from the faces
-    for (std::size_t q = 0; q < ranks; ++q) {
-      const std::int64_t lo = slab_[q], hi = slab_[q + 1];
-      if (q != me && lo != hi && ((c >= lo - H && c < lo) || (c >= hi && c < hi + H)))
-        to[q].push_back(static_cast<std::uint32_t>(i));
-    }
+    const std::int64_t H = P.is_fluid(i) ? halo_fluid_ : halo_walls_;
+    if (bisection_.inside(cells[i], H, ranks_.rank)) continue;  // far from the region's faces
+    bisection_.near(cells[i], H, near);
+    for (const int q : near)
+      if (static_cast<std::size_t>(q) != me) to[static_cast<std::size_t>(q)].push_back(static_cast<std::uint32_t>(i));
   }
   for (std::size_t q = 0; q < ranks; ++q) P.registry.pack(to[q], send[q]);
   got = ranks_.exchange(send, parts);
@@ -220,17 +214,26 @@ void Simulation<Dim>::drop_halo() {
 
 // Every rank's keys, gathered, give each particle its place in the whole
 // store; then each rank's particles in turn go to every rank (one part's
-// buffer at a time) and into their places: the store one rank holds, field
-// for field. The part itself is freed: disperse() takes it back from the
-// whole.
+// buffer at a time), or to rank `to` alone, and into their places: the
+// store one rank holds, field for field. On every rank the part is freed
+// (disperse() takes it back from the whole); rank `to` alone sets it aside
+// and the others keep theirs: nothing moves between the parts.
 template <int Dim>
-void Simulation<Dim>::assemble() {
+void Simulation<Dim>::assemble(int to) {
   if (!holds_part()) return;
   const std::size_t n = P_->size();
   std::vector<std::byte> key_bytes(n * sizeof(std::uint64_t));
   std::memcpy(key_bytes.data(), keys_.data(), key_bytes.size());
   std::vector<IndexRange> parts;
   const auto keys = ranks_.allgather(key_bytes, parts);
+  std::vector<std::uint32_t> all(n);
+  std::iota(all.begin(), all.end(), 0u);
+  std::vector<std::byte> mine;
+  if (to >= 0 && ranks_.rank != to) {
+    P_->registry.pack(all, mine);
+    ranks_.send(mine, to);
+    return;
+  }
   std::vector<std::pair<std::uint64_t, std::uint32_t>> order(keys.size() / sizeof(std::uint64_t));  // key, arrival
   for (std::size_t k = 0; k < order.size(); ++k) {
     std::memcpy(&order[k].first, keys.data() + k * sizeof(std::uint64_t), sizeof(std::uint64_t));
@@ -241,17 +244,20 @@ void Simulation<Dim>::assemble() {
   for (std::size_t k = 0; k < order.size(); ++k) dest[order[k].second] = static_cast<std::uint32_t>(k);
   auto whole = std::make_unique<Particles<Dim>>();
   whole->same_fields_as(*P_);
-  std::vector<std::byte> mine;
-  std::vector<std::uint32_t> all(n);
-  std::iota(all.begin(), all.end(), 0u);
   P_->registry.pack(all, mine);
-  P_.reset();
+  if (to >= 0)
+    part_ = std::move(P_);
+  else
+    P_.reset();
   whole->resize(order.size());
   std::vector<std::byte> buf;
   for (std::size_t r = 0; r < parts.size(); ++r) {
     const std::size_t first = parts[r].lo / sizeof(std::uint64_t), count = parts[r].size() / sizeof(std::uint64_t);
-    if (r == static_cast<std::size_t>(ranks_.rank)) buf.swap(mine);
-    ranks_.broadcast(buf, static_cast<int>(r));
+    if (r == static_cast<std::size_t>(ranks_.rank))
+      buf.swap(mine);
+    else if (to >= 0)
+      buf = ranks_.receive(static_cast<int>(r));
+    if (to < 0) ranks_.broadcast(buf, static_cast<int>(r));
     whole->registry.unpack(buf, std::span(dest).subspan(first, count));
   }
   P_ = std::move(whole);
@@ -260,13 +266,16 @@ void Simulation<Dim>::assemble() {
   sample_cells_.reset();
 }
 
-// Each rank keeps its slab of the whole store (what the outputs read, as
-// they left it).
+// Each rank keeps its region of the whole store (what the outputs read, as
+// they left it), or takes back the part it set aside.
 template <int Dim>
 void Simulation<Dim>::disperse() {
   if (!whole_) return;
   whole_ = false;
-  keep_own_part();
+  if (!part_) return keep_own_part();
+  P_ = std::move(part_);
+  cells_match_store_ = false;
+  sample_cells_.reset();
 }
 
 template <int Dim>
@@ -312,29 +321,30 @@ void Simulation<Dim>::gather_halo_in_place() {
     for (std::size_t k = 0; k < n; ++k) keys[k] = keys_[order[k]];
     keys_.swap(keys);
   }
-  mark_halo();
+  mark_halo(order);
 }
 
-// halo_: which particles of the store are another rank's (by their column
-// now, as the last redistribute() placed them).
+// halo_: which particles of the store are another rank's: those the last
+// redistribute() appended as the halo, placed by the reorder since
+// (`order`: new index to old).
 template <int Dim>
-void Simulation<Dim>::mark_halo() {
-  halo_.resize(P_->size());
-  for (std::size_t i = 0; i < P_->size(); ++i) halo_[i] = owner_of(column_of(i)) != ranks_.rank ? 1 : 0;
+void Simulation<Dim>::mark_halo(std::span<const std::uint32_t> order) {
+  const std::size_t n = P_->size(), own = n - halo_count_;
+  halo_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) halo_[i] = order[i] >= own ? 1 : 0;
 }
 
-#define DAMSPH_DECOMPOSITION(D)                                      \
-  template std::int64_t Simulation<D>::column_of(std::size_t) const; \
-  template int Simulation<D>::owner_of(std::int64_t) const;          \
-  template void Simulation<D>::decompose();                          \
-  template void Simulation<D>::rebalance(bool);                      \
-  template void Simulation<D>::keep_own_part();                      \
-  template void Simulation<D>::redistribute(bool);                   \
-  template void Simulation<D>::gather_halo_in_place();               \
-  template void Simulation<D>::drop_halo();                          \
-  template void Simulation<D>::mark_halo();                          \
-  template void Simulation<D>::assemble();                           \
-  template void Simulation<D>::disperse();                           \
+#define DAMSPH_DECOMPOSITION(D)                                                   \
+  template typename Bisection<D>::Cell Simulation<D>::cell_of(std::size_t) const; \
+  template void Simulation<D>::decompose();                                       \
+  template void Simulation<D>::rebalance(bool);                                   \
+  template void Simulation<D>::keep_own_part();                                   \
+  template void Simulation<D>::redistribute(bool);                                \
+  template void Simulation<D>::gather_halo_in_place();                            \
+  template void Simulation<D>::drop_halo();                                       \
+  template void Simulation<D>::mark_halo(std::span<const std::uint32_t>);         \
+  template void Simulation<D>::assemble(int);                                     \
+  template void Simulation<D>::disperse();                                        \
   template std::vector<std::vector<std::uint32_t>> Simulation<D>::neighbour_lists(std::vector<std::uint32_t>&);
 DAMSPH_DECOMPOSITION(2)
 DAMSPH_DECOMPOSITION(3)

@@ -294,13 +294,17 @@ struct Session {
 
   double wall() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(); }
 
-  // Whether this rank writes anything now (write_outputs).
-  bool outputs_due(bool at_end) const {
+  bool due(const Cadence& k, bool at_end) const {
+    return at_end ? k.missing_at_end(sim.time()) : k.due(sim.time(), eps);
+  }
+  bool frame_due(bool at_end) const { return c.output.frames && due(st.schedule.frames, at_end); }
+
+  // Whether the first rank writes any file but a frame now.
+  bool files_due(bool at_end) const {
+    if (!writers) return false;
     const auto& sch = st.schedule;
     const Real t = sim.time();
-    auto due = [&](const Cadence& k) { return at_end ? k.missing_at_end(t) : k.due(t, eps); };
-    if (c.output.frames && due(sch.frames)) return true;
-    if (!writers) return false;
+    auto due = [&](const Cadence& k) { return this->due(k, at_end); };
     const auto& profiles = c.output.profile_times;
     return (sch.next_profile < profiles.size() && t >= profiles[sch.next_profile] - 1e-12) ||
            (!c.gauges.empty() && due(sch.gauges)) || due(sch.series) || due(sch.forces) || due(sch.probes) ||
@@ -308,27 +312,28 @@ struct Session {
   }
 
   // Every output due now; `at_end` adds what the last step did not write.
-  // Decomposed, the outputs read the whole store, assembled on every rank
-  // when any rank writes (frames come as one piece a rank).
-  void write_outputs(bool at_end) {
-    if (!sim.holds_part()) return write_due(at_end);
-    if (!sim.ranks().any(outputs_due(at_end))) return;
-    sim.assemble();
-    write_due(at_end);
-    sim.disperse();
-  }
-
-  void write_due(bool at_end) {
-    auto& sch = st.schedule;
-    const Real t = sim.time();
-    auto due = [&](const Cadence& k) { return at_end ? k.missing_at_end(t) : k.due(t, eps); };
-    if (!writers) {  // another rank than the first: its frame pieces only
-      if (c.output.frames && due(sch.frames)) {
-        frame();
-        sch.frames.written(t, eps);
-      }
+  // Decomposed, each rank writes its part as its piece of a frame, and the
+  // first rank's files read the whole store, assembled on it alone; with
+  // keep_whole it stays there (for the checkpoint at the end).
+  void write_outputs(bool at_end, bool keep_whole = false) {
+    if (!sim.holds_part()) {
+      write_files(at_end);
+      write_frame(at_end);
       return;
     }
+    write_frame(at_end);
+    if (!keep_whole && !sim.ranks().any(files_due(at_end))) return;
+    sim.assemble(0);
+    write_files(at_end);
+    if (!keep_whole) sim.disperse();
+  }
+
+  // The first rank's files (none on the others).
+  void write_files(bool at_end) {
+    if (!writers) return;
+    auto& sch = st.schedule;
+    const Real t = sim.time();
+    auto due = [&](const Cadence& k) { return this->due(k, at_end); };
     sch.next_profile = writers->profiles(sim, sch.next_profile);
     if (!c.gauges.empty() && due(sch.gauges)) {
       writers->gauges(sim);
@@ -350,10 +355,12 @@ struct Session {
       writers->sensors(sim);
       sch.sensors.written(t, eps);
     }
-    if (c.output.frames && due(sch.frames)) {
-      frame();
-      sch.frames.written(t, eps);
-    }
+  }
+
+  void write_frame(bool at_end) {
+    if (!frame_due(at_end)) return;
+    frame();
+    st.schedule.frames.written(sim.time(), eps);
   }
 
   // One frame; on several ranks every rank writes its piece of it.
@@ -444,7 +451,7 @@ std::optional<Instability> step_to_end(Session<Dim>& r, spdlog::logger& progress
     // Every rank stops after the same step (the others would wait for it).
     if (sim.ranks().any(stop_signal.load() != 0)) break;
     // The first rank decides on a checkpoint; decomposed, every rank gives
-    // its part to the whole store it writes.
+    // it its part for the whole store it writes.
     bool checkpoint_due = false;
     if (r.writers) {
       const bool wall_due = c.output.checkpoint_wall > 0 &&
@@ -454,7 +461,7 @@ std::optional<Instability> step_to_end(Session<Dim>& r, spdlog::logger& progress
     if (sim.holds_part()) checkpoint_due = sim.ranks().any(checkpoint_due);
     if (checkpoint_due) {
       const bool part = sim.holds_part();
-      if (part) sim.assemble();
+      if (part) sim.assemble(0);
       if (r.writers && sim.time() < c.time.end - r.eps) r.checkpoint();  // the end writes its own
       if (part) sim.disperse();
       if (r.writers) {
@@ -509,20 +516,24 @@ void finish_run(Session<Dim>& r, const std::optional<Instability>& bad, spdlog::
   const bool reached_end = !bad && sim.time() >= c.time.end - r.eps;
   const double part_bytes = sim.bytes_per_particle();
   const std::size_t halo = sim.last_halo_count(), migrated = sim.migrated_count();
-  sim.assemble();  // decomposed: the last outputs and figures read the whole store
-  if (reached_end) r.write_outputs(true);
+  // Decomposed, the figures come from the parts (sums over the ranks), then
+  // the first rank keeps the whole store for the last outputs and checkpoint.
+  const auto e1 = fluid_totals(sim);
+  // An unstable state may not be finite: no neighbour search over it.
+  s.close_fraction = bad ? 0 : sim.close_fluid_fraction(c.particles.dx / 2);
+  if (reached_end)
+    r.write_outputs(true, !bad);
+  else if (!bad)
+    sim.assemble(0);
   s.steps = sim.steps();
   s.force_evaluations = sim.force_evaluations();
   s.simulated_time = sim.time();
-  const auto e1 = fluid_totals(sim);
   const auto& e0 = r.st.e0;
   s.relative_mass_change = e0.mass > 0 ? (e1.mass - e0.mass) / e0.mass : 0;
   s.bytes_per_particle = sim.bytes_per_particle();
   s.outflow = sim.outflow_count();
   s.leaked = sim.leaked_count();
   s.density_removed = sim.density_removed_count();
-  // An unstable state may not be finite: no neighbour search over it.
-  s.close_fraction = bad ? 0 : sim.close_fluid_fraction(c.particles.dx / 2);
   // A finished, stopped or interrupted run ends with a checkpoint: it can be
   // resumed, or extended with `damsph resume DIR --set time.end=T`.
   if (!bad) r.checkpoint();
@@ -539,9 +550,10 @@ void finish_run(Session<Dim>& r, const std::optional<Instability>& bad, spdlog::
              s.rate_imbalance, s.split_seconds, r.opt.frozen_rank_split ? "the first split kept" : "every pass");
     if (sim.decomposed())
       log.info(
-          "domain decomposition: slabs of cell columns along x; the first rank's part {:.0f} B a particle, "
-          "{} halo particles at its last pass, {} particles moved in or out over the run",
-          part_bytes, halo, migrated);
+          "domain decomposition: a recursive bisection of the cell grid (its last cuts across {}); the first "
+          "rank's part {:.0f} B a particle, {} halo particles at its last pass, {} particles moved in or out over "
+          "the run",
+          sim.partition().cuts(), part_bytes, halo, migrated);
   }
   if (bad) {
     s.status = "unstable";
@@ -586,7 +598,6 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
   if (!resuming && root) check_output_folder(opt.out, opt.force, c.file);
   Simulation<Dim> sim(c);
   sim.freeze_rank_split(opt.frozen_rank_split);
-  if (opt.decompose) sim.decompose();
   if (!resuming && root) {
     prepare_output_folder(opt.out, opt.force, c.file);
     fs::create_directories(opt.out / "frames");
@@ -598,6 +609,7 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
   if (resuming) {
     st = read_checkpoint(resume_from, sim);
     if (root) remove_after_checkpoint(opt.out, st);
+    if (opt.decompose) sim.decompose();
   } else {
     st.schedule = OutputSchedule::of(c);
     st.e0 = fluid_totals(sim);
@@ -609,7 +621,12 @@ RunSummary run_dim(const CaseConfig& c, const RunOptions& opt, const fs::path& r
 
   Session<Dim> session{
       c, opt, sim, st, writers ? &*writers : nullptr, s, wall0, 1e-12 * c.time.end, st.frame_times.size()};
-  if (!resuming) session.write_outputs(false);
+  // The first outputs read the whole store every rank has built, so a
+  // decomposed run splits it only after them (no assembly).
+  if (!resuming) {
+    session.write_outputs(false);
+    if (opt.decompose) sim.decompose();
+  }
   const auto bad = step_to_end(session, logs.progress);
   finish_run(session, bad, logs.log);
   return s;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -154,7 +155,7 @@ void Simulation<Dim>::sort_by_cell(bool keep_step_state) {
       keys_[k] = (std::uint64_t{cell_scratch_[perm_[k]]} << 32) | P_->id[perm_[k]];
   }
   P_->registry.apply_permutation(perm_, keep_step_state, &cell_scratch_, &P_->threads);
-  if (decomposed_) mark_halo();
+  if (decomposed_) mark_halo(perm_);
 }
 
 template <int Dim>
@@ -347,22 +348,36 @@ std::vector<Vec<Dim>> Simulation<Dim>::wall_forces_on_index(std::span<const std:
 
 template <int Dim>
 Real Simulation<Dim>::close_fluid_fraction(Real distance) {
+  // A part counts its own particles, its halo there as their neighbours;
+  // several ranks holding the whole store share its particles out. Integer
+  // sums: the same for any thread or rank count.
+  const bool part = holds_part();
+  if (part) gather_halo_in_place();
   index_for_sampling();
   const auto& cells = *sample_cells_;
   const PositionsView<Dim> X = P_->positions();
   const Real d2 = distance * distance;
   const auto n = static_cast<std::int64_t>(P_->size());
-  std::int64_t fluid = 0, close = 0;  // integer sums: the same for any thread count
+  const auto ranks = static_cast<std::int64_t>(ranks_.size), rank = static_cast<std::int64_t>(ranks_.rank);
+  const std::int64_t lo = part ? 0 : n * rank / ranks, hi = part ? n : n * (rank + 1) / ranks;
+  std::int64_t fluid = 0, close = 0;
 #pragma omp parallel for schedule(dynamic, 1024) reduction(+ : fluid, close)
-  for (std::int64_t i = 0; i < n; ++i) {
+  for (std::int64_t i = lo; i < hi; ++i) {
     const auto a = static_cast<std::size_t>(i);
-    if (!P_->is_fluid(a)) continue;
+    if (!P_->is_fluid(a) || (part && halo_[a] != 0)) continue;
     ++fluid;
     bool near = false;
     cells.for_each_neighbor_split(
         X, a, false, [&](std::size_t, const Vec<Dim>&, Real r2) { near = near || r2 < d2; },
         [](std::size_t, const Vec<Dim>&, Real) {});
     close += near ? 1 : 0;
+  }
+  if (part) drop_halo();
+  if (ranks > 1) {
+    std::array<std::uint64_t, 2> counts{static_cast<std::uint64_t>(fluid), static_cast<std::uint64_t>(close)};
+    ranks_.sum(counts);
+    fluid = static_cast<std::int64_t>(counts[0]);
+    close = static_cast<std::int64_t>(counts[1]);
   }
   return fluid > 0 ? static_cast<Real>(close) / static_cast<Real>(fluid) : 0;
 }
@@ -478,13 +493,17 @@ std::vector<Real> Simulation<Dim>::sensor_pressures() {
 }
 
 template <int Dim>
-void Simulation<Dim>::with_wall_state(const std::function<void()>& write) {
+void Simulation<Dim>::with_wall_state(const std::function<void(std::span<const std::uint8_t>)>& write) {
   const auto& walls = rate_params_.walls;
   if (walls.kind != WallTreatment::Mdbc) {
     refresh_pressure();
-    write();
+    write({});
     return;
   }
+  // A part's ghost nodes near its faces read the neighbours' fluid: the halo
+  // comes in, in the one-rank order (the same sums), and goes after.
+  const bool part = holds_part();
+  if (part) gather_halo_in_place();
   index_for_sampling();
   auto& P = *P_;
   const std::vector<std::uint32_t> targets = wall_particles(nullptr);
@@ -506,12 +525,14 @@ void Simulation<Dim>::with_wall_state(const std::function<void()>& write) {
   };
   swap_in();
   try {
-    write();
+    write(part ? std::span<const std::uint8_t>(halo_) : std::span<const std::uint8_t>{});
   } catch (...) {
     swap_in();
+    if (part) drop_halo();
     throw;
   }
   swap_in();
+  if (part) drop_halo();
 }
 
 template <int Dim>

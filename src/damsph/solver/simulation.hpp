@@ -18,6 +18,7 @@
 #include "damsph/kernels/kernels.hpp"
 #include "damsph/nsearch/cell_list.hpp"
 #include "damsph/nsearch/index_cells.hpp"
+#include "damsph/parallel/bisection.hpp"
 #include "damsph/parallel/ranks.hpp"
 #include "damsph/physics/density_diffusion.hpp"
 #include "damsph/physics/density_filter.hpp"
@@ -125,23 +126,25 @@ class Simulation {
   void freeze_rank_split(bool frozen) { frozen_split_ = frozen; }
 
   // Stage 2 of several ranks, domain decomposition (docs/mpi.md): from here
-  // on this rank holds only the particles of its slab of cell columns along
-  // x (the slabs balanced by cost at every pass, so they follow the water),
-  // and for each neighbour pass a halo of the other ranks' particles within
-  // reach of its own. Within a cell the store is ordered by id, so every
-  // neighbour sum, and every result, has the bits of the run on one rank.
-  // Works on one rank too (one slab).
+  // on this rank holds only the particles of its region of cells (a
+  // recursive bisection of the cell grid, balanced by cost at every pass, so
+  // the regions follow the water), and for each neighbour pass a halo of the
+  // other ranks' particles within reach of its own. Within a cell the store
+  // is ordered by id, so every neighbour sum, and every result, has the bits
+  // of the run on one rank. Works on one rank too (one region).
   void decompose();
   bool decomposed() const { return decomposed_; }
   // Whether particles() is this rank's part only (decomposed, not assembled).
   bool holds_part() const { return decomposed_ && !whole_; }
-  // Decomposed: the whole store on every rank, in the order one rank holds
-  // it, for output and checkpoints (a collective call); disperse() goes back
-  // to this rank's slab of it (no communication).
-  void assemble();
+  // Decomposed: the whole store, in the order one rank holds it, for output
+  // and checkpoints (a collective call): on every rank (`to` < 0), or on
+  // rank `to` alone, the others keeping their parts as they are. disperse()
+  // goes back to this rank's part (no communication): its region of the
+  // whole store, or the part rank `to` set aside.
+  void assemble(int to = -1);
   void disperse();
-  // Rank r holds cell columns [slabs()[r], slabs()[r + 1]) (decomposed).
-  const std::vector<std::int64_t>& slabs() const { return slab_; }
+  // The regions of the ranks (decomposed): a bisection of the cell grid.
+  const Bisection<Dim>& partition() const { return bisection_; }
   // Halo particles a rank received for the last pass (decomposed).
   std::size_t last_halo_count() const { return halo_count_; }
   // For tests of the halo: sorts as an evaluation does (decomposed: with
@@ -150,7 +153,7 @@ class Simulation {
   // neighbours within the kernel support in the order a pass visits them.
   // The rates are stale after it (the sort does not carry them).
   std::vector<std::vector<std::uint32_t>> neighbour_lists(std::vector<std::uint32_t>& ids);
-  // Particles that moved into or out of this rank's slab so far (decomposed).
+  // Particles that moved into or out of this rank's region so far (decomposed).
   std::size_t migrated_count() const { return migrated_; }
   // Brings the pressure field up to date with the densities (for output).
   void refresh_pressure();
@@ -176,7 +179,10 @@ class Simulation {
   // wall-side state the pair loop sees (mDBC: the ghost-node values, which
   // live only inside an evaluation; the integrators carry the step-start
   // value), then restores the stored values bit for bit. For frame writers.
-  void with_wall_state(const std::function<void()>& write);
+  // `write` gets the particles to leave out: none, or on a part with mDBC
+  // the halo that came in for the ghost nodes near its faces (another
+  // rank's particles, which that rank writes); it leaves afterwards.
+  void with_wall_state(const std::function<void(std::span<const std::uint8_t> skip)>& write);
   // The complete state between two steps (every registered field the next
   // step reads before writing it: the Transient rates where symplectic and
   // Beeman start a step from them; integrator memory, counters, floating
@@ -259,22 +265,24 @@ class Simulation {
   // place in the order one rank holds the store (after a sort: cell, then
   // id; after keep_own_part(): the whole store's index).
   bool decomposed_ = false, whole_ = false;
+  std::unique_ptr<Particles<Dim>> part_;  // set aside while the whole store is out on this rank alone
   std::vector<std::uint64_t> keys_;
-  std::vector<std::int64_t> slab_;
-  std::int64_t halo_fluid_ = 0, halo_walls_ = 0;  // columns of halo, fluid and walls
-  std::vector<std::uint8_t> halo_;                // per particle of a pass: a neighbour only
-  std::vector<std::int64_t> columns_;             // each particle's cell column, from rebalance()
+  Bisection<Dim> bisection_;
+  bool split_built_ = false;
+  std::int64_t halo_fluid_ = 0, halo_walls_ = 0;         // columns of halo, fluid and walls
+  std::vector<std::uint8_t> halo_;                       // per particle of a pass: a neighbour only
+  std::vector<typename Bisection<Dim>::Cell> cells_of_;  // each particle's cell, from rebalance()
+  std::vector<std::int32_t> owners_;                     // and its region's rank
   std::size_t halo_count_ = 0, migrated_ = 0;
   bool hold_halo_ = false;  // the next evaluation keeps its halo (floating bodies' loads)
-  std::int64_t column_of(std::size_t i) const;
-  int owner_of(std::int64_t column) const;
+  typename Bisection<Dim>::Cell cell_of(std::size_t i) const;
   void rebalance(bool reduce);
   void keep_own_part();
   // carry_keys: the keys go with the particles (no sort follows).
   void redistribute(bool carry_keys = false);
   void gather_halo_in_place();
   void drop_halo();
-  void mark_halo();
+  void mark_halo(std::span<const std::uint32_t> order);
   // check_health's work; scan_only: only whether anything is to be removed
   // or unhealthy here (into trouble), nothing changed.
   std::optional<Instability> check_health_impl(bool scan_only, bool& trouble);
