@@ -215,9 +215,10 @@ void Simulation<Dim>::drop_halo() {
 // Every rank's keys, gathered, give each particle its place in the whole
 // store; then each rank's particles in turn go to every rank (one part's
 // buffer at a time), or to rank `to` alone, and into their places: the
-// store one rank holds, field for field. On every rank the part is freed
-// (disperse() takes it back from the whole); rank `to` alone sets it aside
-// and the others keep theirs: nothing moves between the parts.
+// store one rank holds, field for field. The part is freed: disperse()
+// takes it back from the whole (on every rank: its region; on rank `to`
+// alone: the places its own particles went to, while the others keep
+// theirs, so nothing moves between the parts).
 template <int Dim>
 void Simulation<Dim>::assemble(int to) {
   if (!holds_part()) return;
@@ -245,10 +246,7 @@ void Simulation<Dim>::assemble(int to) {
   auto whole = std::make_unique<Particles<Dim>>();
   whole->same_fields_as(*P_);
   P_->registry.pack(all, mine);
-  if (to >= 0)
-    part_ = std::move(P_);
-  else
-    P_.reset();
+  P_.reset();
   whole->resize(order.size());
   std::vector<std::byte> buf;
   for (std::size_t r = 0; r < parts.size(); ++r) {
@@ -259,7 +257,11 @@ void Simulation<Dim>::assemble(int to) {
       buf = ranks_.receive(static_cast<int>(r));
     if (to < 0) ranks_.broadcast(buf, static_cast<int>(r));
     whole->registry.unpack(buf, std::span(dest).subspan(first, count));
+    if (to >= 0 && r == static_cast<std::size_t>(ranks_.rank))
+      own_places_.assign(dest.begin() + static_cast<std::ptrdiff_t>(first),
+                         dest.begin() + static_cast<std::ptrdiff_t>(first + count));
   }
+  whole_alone_ = to >= 0;
   P_ = std::move(whole);
   whole_ = true;
   cells_match_store_ = false;
@@ -267,13 +269,25 @@ void Simulation<Dim>::assemble(int to) {
 }
 
 // Each rank keeps its region of the whole store (what the outputs read, as
-// they left it), or takes back the part it set aside.
+// they left it), or the rank the whole store was assembled on alone takes
+// its own particles back from their places, in its part's order.
 template <int Dim>
 void Simulation<Dim>::disperse() {
   if (!whole_) return;
   whole_ = false;
-  if (!part_) return keep_own_part();
-  P_ = std::move(part_);
+  if (!whole_alone_) return keep_own_part();
+  whole_alone_ = false;
+  std::vector<std::byte> buf;
+  P_->registry.pack(own_places_, buf);
+  auto part = std::make_unique<Particles<Dim>>();
+  part->same_fields_as(*P_);
+  P_.reset();
+  part->resize(own_places_.size());
+  std::vector<std::uint32_t> place(own_places_.size());
+  std::iota(place.begin(), place.end(), 0u);
+  part->registry.unpack(buf, place);
+  P_ = std::move(part);
+  own_places_ = {};
   cells_match_store_ = false;
   sample_cells_.reset();
 }

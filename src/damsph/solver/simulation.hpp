@@ -140,7 +140,7 @@ class Simulation {
   // and checkpoints (a collective call): on every rank (`to` < 0), or on
   // rank `to` alone, the others keeping their parts as they are. disperse()
   // goes back to this rank's part (no communication): its region of the
-  // whole store, or the part rank `to` set aside.
+  // whole store, or on rank `to` the particles it gave.
   void assemble(int to = -1);
   void disperse();
   // The regions of the ranks (decomposed): a bisection of the cell grid.
@@ -265,7 +265,8 @@ class Simulation {
   // place in the order one rank holds the store (after a sort: cell, then
   // id; after keep_own_part(): the whole store's index).
   bool decomposed_ = false, whole_ = false;
-  std::unique_ptr<Particles<Dim>> part_;  // set aside while the whole store is out on this rank alone
+  bool whole_alone_ = false;               // the whole store is out on this rank alone
+  std::vector<std::uint32_t> own_places_;  // and this rank's particles are in these places of it
   std::vector<std::uint64_t> keys_;
   Bisection<Dim> bisection_;
   bool split_built_ = false;
