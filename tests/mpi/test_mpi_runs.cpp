@@ -169,7 +169,8 @@ TEST(MpiRanks, FrozenRankSplitSameBitsAndItsImbalance) {
   fs::remove_all(dir);
 }
 
-// Two ranks of two threads each against the plain one-thread run.
+// Two ranks of two threads each against the plain one-thread run, and three
+// decomposed ones.
 TEST(MpiRanks, TwoRanksOfTwoThreadsSameBits) {
   SKIP_WITHOUT_MPI();
   const auto dir = damsph::test::temp_dir("mpi_threads");
@@ -181,6 +182,13 @@ TEST(MpiRanks, TwoRanksOfTwoThreadsSameBits) {
   ASSERT_EQ(res.code, 0) << res.output;
   EXPECT_EQ(damsph::summary_field(read_text(dir / "np2t2" / "summary.json"), "threads"), "2");
   expect_same_outputs(dir / "plain", dir / "np2t2", 15);
+  // Decomposed: 3 ranks of 2 threads (each rank's region split into blocks
+  // by its threads).
+  res = sh("$M -np 3 $D run " + file.string() + " --out " + (dir / "np3t2").string() + " --threads 2" + sets +
+           " --decomposition space");
+  ASSERT_EQ(res.code, 0) << res.output;
+  EXPECT_EQ(damsph::summary_field(read_text(dir / "np3t2" / "summary.json"), "threads"), "2");
+  expect_same_outputs(dir / "plain", dir / "np3t2", 15);
   fs::remove_all(dir);
 }
 
