@@ -171,8 +171,7 @@ CsvLengths RunWriters<Dim>::lengths() const {
 }
 
 template <int Dim>
-void RunWriters<Dim>::series(const Simulation<Dim>& sim, const StepInfo& last) {
-  const auto e = fluid_totals(sim);
+void RunWriters<Dim>::series(const Simulation<Dim>& sim, const StepInfo& last, const FluidTotals& e) {
   const double th = sim.thermal_energy();
   series_.append(fmt::format("{:.9g},{:.6g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{},{},{},{},{:.6g},{},{}\n",
                              sim.time(), last.dt, e.kinetic, e.potential, th, e.kinetic + e.potential + th, e.mass,
@@ -181,8 +180,7 @@ void RunWriters<Dim>::series(const Simulation<Dim>& sim, const StepInfo& last) {
 }
 
 template <int Dim>
-void RunWriters<Dim>::loads(Simulation<Dim>& sim) {
-  const auto loads = sim.body_loads();
+void RunWriters<Dim>::loads(const Simulation<Dim>& sim, const std::vector<BodyLoad>& loads) {
   std::string rows;
   for (std::size_t k = 0; k < loads.size(); ++k) {
     const auto& L = loads[k];

@@ -67,8 +67,11 @@ class RunWriters {
   RunWriters(const CaseConfig& c, const std::filesystem::path& out, const CsvLengths* resume,
              const std::vector<double>& frame_times);
 
-  void series(const Simulation<Dim>& sim, const StepInfo& last);
-  void loads(Simulation<Dim>& sim);  // forces.csv, and bodies.csv with floating bodies
+  // A row of series.csv from the fluid totals `e` (fluid_totals(sim)).
+  void series(const Simulation<Dim>& sim, const StepInfo& last, const FluidTotals& e);
+  // Rows of forces.csv from `loads` (sim.body_loads()), and of bodies.csv
+  // with floating bodies.
+  void loads(const Simulation<Dim>& sim, const std::vector<BodyLoad>& loads);
   void probes(Simulation<Dim>& sim);
   void gauges(const Simulation<Dim>& sim);
   void sensors(Simulation<Dim>& sim);

@@ -299,7 +299,7 @@ struct Session {
   }
   bool frame_due(bool at_end) const { return c.output.frames && due(st.schedule.frames, at_end); }
 
-  // Whether the first rank writes any file but a frame now.
+  // Whether the first rank writes a file now that write_files() writes.
   bool files_due(bool at_end) const {
     if (!writers) return false;
     const auto& sch = st.schedule;
@@ -307,28 +307,53 @@ struct Session {
     auto due = [&](const Cadence& k) { return this->due(k, at_end); };
     const auto& profiles = c.output.profile_times;
     return (sch.next_profile < profiles.size() && t >= profiles[sch.next_profile] - 1e-12) ||
-           (!c.gauges.empty() && due(sch.gauges)) || due(sch.series) || due(sch.forces) || due(sch.probes) ||
-           (!c.sensors.empty() && due(sch.sensors));
+           (!c.gauges.empty() && due(sch.gauges)) || due(sch.probes) || (!c.sensors.empty() && due(sch.sensors));
   }
 
   // Every output due now; `at_end` adds what the last step did not write.
-  // Decomposed, each rank writes its part as its piece of a frame, and the
-  // first rank's files read the whole store, assembled on it alone; with
-  // keep_whole it stays there (for the checkpoint at the end).
+  // Decomposed, each rank writes its part as its piece of a frame, the
+  // series and the loads are sums over the parts, and the first rank's other
+  // files read the whole store, assembled on it alone; with keep_whole it
+  // stays there (for the checkpoint at the end).
   void write_outputs(bool at_end, bool keep_whole = false) {
     if (!sim.holds_part()) {
+      write_sums(at_end);
       write_files(at_end);
       write_frame(at_end);
       return;
     }
     write_frame(at_end);
+    write_sums(at_end);
     if (!keep_whole && !sim.ranks().any(files_due(at_end))) return;
     sim.assemble(0);
     write_files(at_end);
     if (!keep_whole) sim.disperse();
   }
 
-  // The first rank's files (none on the others).
+  // series.csv and forces.csv (bodies.csv): the first rank writes them; on
+  // parts every rank takes part in the sums, so every rank keeps their
+  // schedule.
+  void write_sums(bool at_end) {
+    auto& sch = st.schedule;
+    const Real t = sim.time();
+    const bool sums = writers || sim.holds_part();
+    if (due(sch.series, at_end)) {
+      if (sums) {
+        const auto e = fluid_totals(sim);
+        if (writers) writers->series(sim, st.last, e);
+      }
+      sch.series.written(t, eps);
+    }
+    if (due(sch.forces, at_end)) {
+      if (sums) {
+        const auto loads = sim.body_loads();
+        if (writers) writers->loads(sim, loads);
+      }
+      sch.forces.written(t, eps);
+    }
+  }
+
+  // The first rank's other files (none on the others).
   void write_files(bool at_end) {
     if (!writers) return;
     auto& sch = st.schedule;
@@ -338,14 +363,6 @@ struct Session {
     if (!c.gauges.empty() && due(sch.gauges)) {
       writers->gauges(sim);
       sch.gauges.written(t, eps);
-    }
-    if (due(sch.series)) {
-      writers->series(sim, st.last);
-      sch.series.written(t, eps);
-    }
-    if (due(sch.forces)) {
-      writers->loads(sim);
-      sch.forces.written(t, eps);
     }
     if (due(sch.probes)) {
       writers->probes(sim);

@@ -393,8 +393,15 @@ std::vector<Vec<Dim>> Simulation<Dim>::boundary_forces() {
 
 template <int Dim>
 std::vector<BodyLoad> Simulation<Dim>::body_loads() {
+  // A part's walls near its faces feel the neighbours' fluid: the halo comes
+  // in (in the one-rank order: the same forces) and goes after; the sums
+  // are over the ranks.
+  const bool part = holds_part();
+  if (part) gather_halo_in_place();
   const auto targets = wall_particles(nullptr);
-  return sum_loads(targets, sampled_wall_forces(targets));
+  auto loads = sum_loads(targets, sampled_wall_forces(targets));
+  if (part) drop_halo();
+  return loads;
 }
 
 template <int Dim>
@@ -1030,9 +1037,11 @@ FluidTotals fluid_totals(const Simulation<Dim>& sim) {
   }
   if (sim.holds_part()) {  // this rank's part: the sums over all ranks
     const Ranks& R = sim.ranks();
-    R.sum(kinetic);
-    R.sum(potential);
-    R.sum(mass);
+    std::array<ExactSum, 3> sums{kinetic, potential, mass};
+    R.sum(sums);
+    kinetic = sums[0];
+    potential = sums[1];
+    mass = sums[2];
     std::array<std::uint64_t, 2> counts{e.fluid, e.boundary};
     R.sum(counts);
     e.fluid = counts[0];

@@ -165,7 +165,8 @@ class Simulation {
   std::vector<Vec<Dim>> boundary_forces();
   // boundary_forces() summed per body, with moments about each body's
   // reference point (the centre of its bounding box, moving with it).
-  // Exact sums (ExactSum): reproducible in any order.
+  // Exact sums (ExactSum): reproducible in any order. On a part
+  // (decomposed) a collective call: every rank gets the sums over all.
   std::vector<BodyLoad> body_loads();
   // Velocity, pressure and fluid fraction at each point.
   std::vector<ProbeSample<Dim>> probe(const std::vector<Vec<Dim>>& points);
