@@ -351,28 +351,27 @@ Real Simulation<Dim>::close_fluid_fraction(Real distance) {
   // A part counts its own particles, its halo there as their neighbours;
   // several ranks holding the whole store share its particles out. Integer
   // sums: the same for any thread or rank count.
-  const bool part = holds_part();
-  if (part) gather_halo_in_place();
-  index_for_sampling();
-  const auto& cells = *sample_cells_;
-  const PositionsView<Dim> X = P_->positions();
-  const Real d2 = distance * distance;
-  const auto n = static_cast<std::int64_t>(P_->size());
   const auto ranks = static_cast<std::int64_t>(ranks_.size), rank = static_cast<std::int64_t>(ranks_.rank);
-  const std::int64_t lo = part ? 0 : n * rank / ranks, hi = part ? n : n * (rank + 1) / ranks;
   std::int64_t fluid = 0, close = 0;
+  with_halo([&](bool part) {
+    index_for_sampling();
+    const auto& cells = *sample_cells_;
+    const PositionsView<Dim> X = P_->positions();
+    const Real d2 = distance * distance;
+    const auto n = static_cast<std::int64_t>(P_->size());
+    const std::int64_t lo = part ? 0 : n * rank / ranks, hi = part ? n : n * (rank + 1) / ranks;
 #pragma omp parallel for schedule(dynamic, 1024) reduction(+ : fluid, close)
-  for (std::int64_t i = lo; i < hi; ++i) {
-    const auto a = static_cast<std::size_t>(i);
-    if (!P_->is_fluid(a) || (part && halo_[a] != 0)) continue;
-    ++fluid;
-    bool near = false;
-    cells.for_each_neighbor_split(
-        X, a, false, [&](std::size_t, const Vec<Dim>&, Real r2) { near = near || r2 < d2; },
-        [](std::size_t, const Vec<Dim>&, Real) {});
-    close += near ? 1 : 0;
-  }
-  if (part) drop_halo();
+    for (std::int64_t i = lo; i < hi; ++i) {
+      const auto a = static_cast<std::size_t>(i);
+      if (!P_->is_fluid(a) || (part && halo_[a] != 0)) continue;
+      ++fluid;
+      bool near = false;
+      cells.for_each_neighbor_split(
+          X, a, false, [&](std::size_t, const Vec<Dim>&, Real r2) { near = near || r2 < d2; },
+          [](std::size_t, const Vec<Dim>&, Real) {});
+      close += near ? 1 : 0;
+    }
+  });
   if (ranks > 1) {
     std::array<std::uint64_t, 2> counts{static_cast<std::uint64_t>(fluid), static_cast<std::uint64_t>(close)};
     ranks_.sum(counts);
@@ -396,12 +395,10 @@ std::vector<BodyLoad> Simulation<Dim>::body_loads() {
   // A part's walls near its faces feel the neighbours' fluid: the halo comes
   // in (in the one-rank order: the same forces) and goes after; the sums
   // are over the ranks.
-  const bool part = holds_part();
-  if (part) gather_halo_in_place();
-  const auto targets = wall_particles(nullptr);
-  auto loads = sum_loads(targets, sampled_wall_forces(targets));
-  if (part) drop_halo();
-  return loads;
+  return with_halo([&](bool) {
+    const auto targets = wall_particles(nullptr);
+    return sum_loads(targets, sampled_wall_forces(targets));
+  });
 }
 
 template <int Dim>
@@ -509,37 +506,35 @@ void Simulation<Dim>::with_wall_state(const std::function<void(std::span<const s
   }
   // A part's ghost nodes near its faces read the neighbours' fluid: the halo
   // comes in, in the one-rank order (the same sums), and goes after.
-  const bool part = holds_part();
-  if (part) gather_halo_in_place();
-  index_for_sampling();
-  auto& P = *P_;
-  const std::vector<std::uint32_t> targets = wall_particles(nullptr);
-  std::vector<Real> rho(targets.size());
-  std::visit(
-      [&](const auto& kernel) {
-        const auto& cells = *sample_cells_;
-        const PositionsView<Dim> X = P.positions();
+  with_halo([&](bool part) {
+    index_for_sampling();
+    auto& P = *P_;
+    const std::vector<std::uint32_t> targets = wall_particles(nullptr);
+    std::vector<Real> rho(targets.size());
+    std::visit(
+        [&](const auto& kernel) {
+          const auto& cells = *sample_cells_;
+          const PositionsView<Dim> X = P.positions();
 #pragma omp parallel for schedule(dynamic, 256)
-        for (std::size_t t = 0; t < targets.size(); ++t)
-          rho[t] = mdbc_density<Dim>(P, cells, kernel, walls.mdbc.rho0, X, targets[t]);
-      },
-      kernel_);
-  // Swapped in and out: the stored (step-start) densities come back exactly,
-  // so frames never change the solution; pressures follow the densities.
-  auto swap_in = [&] {
-    for (std::size_t t = 0; t < targets.size(); ++t) std::swap(P.rho[targets[t]], rho[t]);
-    for (const std::uint32_t b : targets) P.p[b] = eos_.pressure(P.rho[b]);
-  };
-  swap_in();
-  try {
-    write(part ? std::span<const std::uint8_t>(halo_) : std::span<const std::uint8_t>{});
-  } catch (...) {
+          for (std::size_t t = 0; t < targets.size(); ++t)
+            rho[t] = mdbc_density<Dim>(P, cells, kernel, walls.mdbc.rho0, X, targets[t]);
+        },
+        kernel_);
+    // Swapped in and out: the stored (step-start) densities come back exactly,
+    // so frames never change the solution; pressures follow the densities.
+    auto swap_in = [&] {
+      for (std::size_t t = 0; t < targets.size(); ++t) std::swap(P.rho[targets[t]], rho[t]);
+      for (const std::uint32_t b : targets) P.p[b] = eos_.pressure(P.rho[b]);
+    };
     swap_in();
-    if (part) drop_halo();
-    throw;
-  }
-  swap_in();
-  if (part) drop_halo();
+    try {
+      write(part ? std::span<const std::uint8_t>(halo_) : std::span<const std::uint8_t>{});
+    } catch (...) {
+      swap_in();
+      throw;
+    }
+    swap_in();
+  });
 }
 
 template <int Dim>

@@ -283,6 +283,22 @@ class Simulation {
   // carry_keys: the keys go with the particles (no sort follows).
   void redistribute(bool carry_keys = false);
   void gather_halo_in_place();
+  // f(halo) with, on a part (halo = true), the halo gathered in place in
+  // the one-rank order for the sampling passes that read across its faces,
+  // and dropped after, on a throw too.
+  template <class F>
+  decltype(auto) with_halo(F&& f) {
+    if (!holds_part()) return f(false);
+    gather_halo_in_place();
+    struct Drop {
+      Simulation* sim;
+      explicit Drop(Simulation* s) : sim(s) {}
+      Drop(const Drop&) = delete;
+      Drop& operator=(const Drop&) = delete;
+      ~Drop() { sim->drop_halo(); }
+    } drop(this);
+    return f(true);
+  }
   void drop_halo();
   void mark_halo(std::span<const std::uint32_t> order);
   // check_health's work; scan_only: only whether anything is to be removed
