@@ -195,8 +195,10 @@ struct Visit {
   bool operator==(const Visit&) const = default;
 };
 
-// The batched traversal of the rate pass against the plain one: the same
-// neighbours in the same order with the same dx and r2 bits, walls or not.
+// The batched traversals of the rate pass (blocks of candidates with their
+// hit masks; hits appended straight into a batch) against the plain one:
+// the same neighbours in the same order with the same dx and r2 bits, walls
+// or not.
 // Clumped points put more than one batch block into a cell row, and points
 // beyond the grid are clamped into its edge cells.
 template <int Dim>
@@ -244,6 +246,36 @@ void check_batched(std::uint32_t seed) {
       for_each_neighbor_batched<Dim>(cl, X, ks, i, walls, rec(batched, false), rec(batched, true));
       ASSERT_EQ(batched, plain) << "particle " << i << " walls " << walls;
       longest = std::max(longest, plain.size());
+      if (!walls) continue;
+      // The rate pass's form: fluid neighbours appended into a batch of 64
+      // (emptied when more than 32 wait, and before each wall neighbour).
+      std::vector<Visit> appended;
+      std::array<std::uint32_t, 64> bj{};
+      std::array<Real, 64> br2{};
+      std::array<std::array<Real, 64>, Dim> bdx{};
+      NearHits<Dim> hits{bj.data(), br2.data(), {}};
+      for (int d = 0; d < Dim; ++d) hits.dx[d] = bdx[static_cast<std::size_t>(d)].data();
+      std::uint32_t count = 0;
+      auto flush = [&] {
+        for (std::uint32_t k = 0; k < count; ++k) {
+          Visit e{false, bj[k], {0, 0, 0}, br2[k]};
+          for (int d = 0; d < Dim; ++d) e.dx[d] = bdx[static_cast<std::size_t>(d)][k];
+          appended.push_back(e);
+        }
+        count = 0;
+      };
+      auto wall = rec(appended, true);
+      for_each_near_appended<Dim>(
+          cl, X, i, hits, count,
+          [&] {
+            if (count > 32) flush();
+          },
+          [&](std::size_t j, const Vec<Dim>& dx, Real r2) {
+            flush();
+            wall(j, dx, r2);
+          });
+      flush();
+      ASSERT_EQ(appended, plain) << "particle " << i << " (appended)";
     }
   EXPECT_GT(longest, 2 * NearBatch<Dim>::block) << "the clump should fill several blocks";
 }

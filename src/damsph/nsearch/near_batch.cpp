@@ -92,6 +92,79 @@ __attribute__((target("avx512f"))) std::uint32_t select_avx512(const Real* const
   return select_body<Dim, mask_avx512>(x, size, p, r2max, b, e, out);
 }
 
+// select_append's portable builds: the selection, then the hits copied.
+template <int Dim, std::uint32_t (*Mask)(const Real*, Real)>
+__attribute__((always_inline)) inline std::uint32_t append_body(const Real* const* x, std::uint32_t size,
+                                                                const Vec<Dim>& p, Real r2max, std::uint32_t skip,
+                                                                std::uint32_t b, std::uint32_t e,
+                                                                const NearHits<Dim>& out, std::uint32_t& n) {
+  NearBatch<Dim> blk;
+  const std::uint32_t next = select_body<Dim, Mask>(x, size, p, r2max, b, e, blk);
+  if (skip >= b && skip < next) blk.mask &= ~(1u << (skip - b));
+  std::uint32_t k = n;
+  for (std::uint32_t mask = blk.mask; mask != 0; mask &= mask - 1, ++k) {
+    const auto t = static_cast<std::uint32_t>(__builtin_ctz(mask));
+    out.j[k] = b + t;
+    out.r2[k] = blk.r2[t];
+    for (int d = 0; d < Dim; ++d) out.dx[d][k] = blk.dx[d][t];
+  }
+  n = k;
+  return next;
+}
+
+template <int Dim>
+std::uint32_t append_baseline(const Real* const* x, std::uint32_t size, const Vec<Dim>& p, Real r2max,
+                              std::uint32_t skip, std::uint32_t b, std::uint32_t e, const NearHits<Dim>& out,
+                              std::uint32_t& n) {
+  return append_body<Dim, mask_sse2>(x, size, p, r2max, skip, b, e, out, n);
+}
+template <int Dim>
+__attribute__((target("avx2"))) std::uint32_t append_avx2(const Real* const* x, std::uint32_t size, const Vec<Dim>& p,
+                                                          Real r2max, std::uint32_t skip, std::uint32_t b,
+                                                          std::uint32_t e, const NearHits<Dim>& out,
+                                                          std::uint32_t& n) {
+  return append_body<Dim, mask_avx2>(x, size, p, r2max, skip, b, e, out, n);
+}
+
+// AVX-512: eight candidates a vector; dx and r2 with the scalar test's
+// operations in its order (r2 = 0 + dx0^2 + dx1^2 (+ dx2^2), no FMA), the
+// hits compacted in registers and stored whole (the lanes past the hits are
+// scratch the next vector overwrites).
+template <int Dim>
+__attribute__((target("avx512f"))) std::uint32_t append_avx512(const Real* const* x, std::uint32_t size,
+                                                               const Vec<Dim>& p, Real r2max, std::uint32_t skip,
+                                                               std::uint32_t b, std::uint32_t e,
+                                                               const NearHits<Dim>& out, std::uint32_t& n) {
+  const std::uint32_t m = std::min(e - b, block);
+  if (size - b < block) return append_body<Dim, mask_avx512>(x, size, p, r2max, skip, b, e, out, n);
+  const __m512d lim = _mm512_set1_pd(r2max);
+  __m512d pc[Dim];
+  for (int d = 0; d < Dim; ++d) pc[d] = _mm512_set1_pd(p[d]);
+  const __m512i lane = _mm512_set_epi32(0, 0, 0, 0, 0, 0, 0, 0, 7, 6, 5, 4, 3, 2, 1, 0);
+  std::uint32_t k = n;
+  for (std::uint32_t t = 0; t < m; t += 8) {
+    __m512d dx[Dim];
+    __m512d r2 = _mm512_setzero_pd();
+    for (int d = 0; d < Dim; ++d) {
+      dx[d] = _mm512_sub_pd(pc[d], _mm512_loadu_pd(x[d] + b + t));
+      r2 = _mm512_add_pd(r2, _mm512_mul_pd(dx[d], dx[d]));
+    }
+    auto hit = static_cast<std::uint32_t>(_mm512_cmp_pd_mask(r2, lim, _CMP_LT_OQ));
+    if (m - t < 8) hit &= (1u << (m - t)) - 1;
+    const std::uint32_t first = b + t;
+    if (skip >= first && skip < first + 8) hit &= ~(1u << (skip - first));
+    const auto mask8 = static_cast<__mmask8>(hit);
+    for (int d = 0; d < Dim; ++d) _mm512_storeu_pd(out.dx[d] + k, _mm512_maskz_compress_pd(mask8, dx[d]));
+    _mm512_storeu_pd(out.r2 + k, _mm512_maskz_compress_pd(mask8, r2));
+    const __m512i idx = _mm512_add_epi32(_mm512_set1_epi32(static_cast<int>(first)), lane);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out.j + k),
+                        _mm512_castsi512_si256(_mm512_maskz_compress_epi32(static_cast<__mmask16>(hit), idx)));
+    k += static_cast<std::uint32_t>(__builtin_popcount(hit));
+  }
+  n = k;
+  return b + m;
+}
+
 using Target = SimdTarget;
 
 Target pick_target() {
@@ -117,6 +190,15 @@ SelectNear<Dim> pick_select() {
   }
 }
 
+template <int Dim>
+SelectAppend<Dim> pick_append() {
+  switch (current_target()) {
+    case Target::avx512: return &append_avx512<Dim>;
+    case Target::avx2: return &append_avx2<Dim>;
+    default: return &append_baseline<Dim>;
+  }
+}
+
 }  // namespace
 
 SimdTarget simd_target() { return current_target(); }
@@ -138,6 +220,13 @@ template std::uint32_t select_near<2>(const Real* const*, std::uint32_t, const V
 template std::uint32_t select_near<3>(const Real* const*, std::uint32_t, const Vec<3>&, Real, std::uint32_t,
                                       std::uint32_t, NearBatch<3>&);
 
+template <int Dim>
+SelectAppend<Dim> append_selector() {
+  static const SelectAppend<Dim> fn = pick_append<Dim>();
+  return fn;
+}
+template SelectAppend<2> append_selector<2>();
+template SelectAppend<3> append_selector<3>();
 template SelectNear<2> near_selector<2>();
 template SelectNear<3> near_selector<3>();
 

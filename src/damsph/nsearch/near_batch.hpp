@@ -44,6 +44,27 @@ using SelectNear = std::uint32_t (*)(const Real* const*, std::uint32_t, const Ve
 template <int Dim>
 SelectNear<Dim> near_selector();
 
+// Where select_append() writes the neighbours it finds: index, r2 and dx
+// arrays of a batch (FluidBatch), filled from `n` on.
+template <int Dim>
+struct NearHits {
+  std::uint32_t* j;
+  Real* r2;
+  Real* dx[Dim];
+};
+
+// The same test over candidates b + t, t < min(e - b, block), with the hits
+// (all but `skip`) appended in index order at out[n...] and n advanced:
+// the AVX-512 build compacts each vector of candidates in registers, so the
+// misses are never stored. It may write scratch values up to 8 entries past
+// the new n, so the arrays must hold n + block entries. Same dx and r2 bits
+// as select_near's. Returns the next candidate to test.
+template <int Dim>
+using SelectAppend = std::uint32_t (*)(const Real* const*, std::uint32_t, const Vec<Dim>&, Real, std::uint32_t,
+                                       std::uint32_t, std::uint32_t, const NearHits<Dim>&, std::uint32_t&);
+template <int Dim>
+SelectAppend<Dim> append_selector();
+
 // The x86-64 instruction set chosen once per run for the vectorised code
 // (this kernel and the pair loop's batch maths): AVX-512 or AVX2 where the
 // CPU has them, else the baseline (SSE2); DAMSPH_SIMD=baseline forces it.
@@ -99,6 +120,49 @@ DAMSPH_INLINE inline void for_each_near_block(const Neighbors& nb, const Positio
       });
     else
       blocks(b, e, on_fluid_block);
+  });
+}
+
+// for_each_near_block() with the fluid neighbours appended straight into a
+// batch (select_append): before_block() runs before each block of fluid
+// candidates (to evaluate the batch if one more block might not fit), and
+// on_wall(j, dx, r2) gets each wall neighbour. The batch receives the same
+// neighbours in the same order as for_each_near_block's blocks give.
+template <int Dim, class Neighbors, class FB, class FW>
+DAMSPH_INLINE inline void for_each_near_appended(const Neighbors& nb, const PositionsView<Dim>& x, std::size_t i,
+                                                 const NearHits<Dim>& hits, std::uint32_t& n, FB&& before_block,
+                                                 FW&& on_wall) {
+  Vec<Dim> p;
+  const Real* xs[Dim];
+  for (int d = 0; d < Dim; ++d) {
+    p[d] = x[d][i];
+    xs[d] = x[d].data();
+  }
+  const Real r2max = nb.radius() * nb.radius();
+  const auto size = static_cast<std::uint32_t>(x[0].size());
+  const auto self = static_cast<std::uint32_t>(i);
+  NearBatch<Dim> batch;
+  const SelectNear<Dim> select = near_selector<Dim>();
+  const SelectAppend<Dim> append = append_selector<Dim>();
+  nb.for_each_row_range(p, true, [&](std::uint32_t b, std::uint32_t e, bool wall) DAMSPH_INLINE {
+    if (wall) {
+      while (b < e) {
+        const std::uint32_t b0 = b;
+        b = select(xs, size, p, r2max, b, e, batch);
+        if (self >= b0 && self < b) batch.mask &= ~(1u << (self - b0));
+        for (std::uint32_t mask = batch.mask; mask != 0; mask &= mask - 1) {
+          const auto t = static_cast<std::uint32_t>(__builtin_ctz(mask));
+          Vec<Dim> dx;
+          for (int d = 0; d < Dim; ++d) dx[d] = batch.dx[d][t];
+          on_wall(b0 + t, dx, batch.r2[t]);
+        }
+      }
+    } else {
+      while (b < e) {
+        before_block();
+        b = append(xs, size, p, r2max, self, b, e, hits, n);
+      }
+    }
   });
 }
 

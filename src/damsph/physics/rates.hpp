@@ -280,22 +280,16 @@ struct RatePass {
     FluidSums<Dim> s;
     const FluidSide<Dim> side{i, va, rho_a, pa, c_a, tools.tensile_r(pa)};
     FluidBatch<Dim> B;
-    auto on_block = [&](std::uint32_t b0, const NearBatch<Dim>& blk) DAMSPH_INLINE {
+    NearHits<Dim> hits{B.j, B.r2, {}};
+    for (int d = 0; d < Dim; ++d) hits.dx[d] = B.dx[d];
+    auto before_block = [&]() DAMSPH_INLINE {
       if (B.n > FluidBatch<Dim>::full) fluid_batch(side, B, s);
-      std::uint32_t k = B.n;
-      for (std::uint32_t mask = blk.mask; mask != 0; mask &= mask - 1, ++k) {
-        const auto t = static_cast<std::uint32_t>(__builtin_ctz(mask));
-        B.j[k] = b0 + t;
-        B.r2[k] = blk.r2[t];
-        for (int d = 0; d < Dim; ++d) B.dx[d][k] = blk.dx[d][t];
-      }
-      B.n = k;
     };
     auto wall_pair = [&](std::size_t j, const Vec<Dim>& dx, Real r2) DAMSPH_INLINE {
       if (B.n > 0) fluid_batch(side, B, s);
       prm.walls.fluid_pair<UseKgc>(P, side, j, dx, r2, tools, s);
     };
-    for_each_near_block<Dim>(nb, X, i, true, on_block, wall_pair);
+    for_each_near_appended<Dim>(nb, X, i, hits, B.n, before_block, wall_pair);
     if (B.n > 0) fluid_batch(side, B, s);
     s.acc[vertical_axis<Dim>] -= prm.gravity;
     return s;
