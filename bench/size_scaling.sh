@@ -30,7 +30,7 @@ trap 'rm -rf "$work"' EXIT
 # Spacings: the case's own dx scaled by (N_case / N)^(1/dim); the water is
 # filled to the nearest whole number of layers (a cost figure, not a result).
 declare -A file=([2d]=val2d_130k [3d]=dambreak3d)
-declare -A spacings=([2d]="0.0143 0.00452 0.00143" [3d]="0.0102 0.00595 0.00375")
+declare -A spacings=([2d]="${SPACINGS_2D:-0.0143 0.00452 0.00143}" [3d]="${SPACINGS_3D:-0.0102 0.00595 0.00357}")
 
 printf '%-4s %9s %10s %7s %16s %16s %18s\n' case dx particles fluid "steps ns/pt-step" "whole ns/pt-step" \
   "steps ns/fluid-step"

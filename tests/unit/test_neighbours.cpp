@@ -81,6 +81,57 @@ TEST(CellList, RandomPoints3D) {
   check<3>(x, Vec<3>{{0, 0, 0}}, Vec<3>{{1, 1, 0.5}}, 0.08);
 }
 
+// 3D cells are half the radius wide, and a query skips the rows and row
+// ends that lie beyond the radius: no neighbour may be lost, points beyond
+// the grid (clamped into its edge cells) and in clumps included, and the
+// ranges it visits hold markedly fewer candidates than the whole 5 x 5 x 5
+// block of cells (about two thirds for evenly spread points).
+TEST(CellList, CulledRowsLoseNoNeighbour3D) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<Real> u(-0.15, 1.15);
+  std::array<std::vector<Real>, 3> x;
+  for (int i = 0; i < 5000; ++i) {
+    const bool clump = i % 7 == 0;
+    for (int d = 0; d < 3; ++d) x[d].push_back(clump ? 0.5 + 0.01 * u(rng) : u(rng) * (d == 2 ? 0.5 : 1.0));
+  }
+  const Vec<3> lo{{0, 0, 0}}, hi{{1, 1, 0.5}};
+  const Real radius = 0.08;
+  check<3>(x, lo, hi, radius);
+
+  CellList<3> cl(lo, hi, radius);
+  ASSERT_EQ(cl.split(), 2);
+  PositionsView<3> X;
+  for (int d = 0; d < 3; ++d) X[d] = x[d];
+  std::vector<std::uint32_t> perm, cells;
+  cl.build(X, perm, cells);
+  std::array<std::vector<Real>, 3> xs;
+  for (int d = 0; d < 3; ++d)
+    for (std::size_t i = 0; i < perm.size(); ++i) xs[d].push_back(x[d][perm[i]]);
+  // Candidates visited against those of the whole block, over the points
+  // inside the grid away from its faces (where the block is whole).
+  std::size_t visited = 0, block = 0;
+  const Real w = cl.cell_width();
+  for (std::size_t i = 0; i < perm.size(); ++i) {
+    const Vec<3> p{{xs[0][i], xs[1][i], xs[2][i]}};
+    bool inner = true;
+    for (int d = 0; d < 3; ++d) inner = inner && p[d] > lo[d] + 3 * w && p[d] < hi[d] - 3 * w;
+    if (!inner || (std::abs(p[0] - 0.5) < 0.2 && std::abs(p[1] - 0.5) < 0.2)) continue;  // not the clump
+    cl.for_each_row_range(p, false, [&](std::uint32_t b, std::uint32_t e, bool) { visited += e - b; });
+    std::int64_t c[3];
+    for (int d = 0; d < 3; ++d) c[d] = cl.cell_coord(p[d], d);
+    // The whole block: 25 rows of 5 cells, counted from the binned cells.
+    for (std::size_t j = 0; j < perm.size(); ++j) {
+      bool in = true;
+      for (int d = 0; d < 3; ++d) in = in && std::abs(cl.cell_coord(xs[d][j], d) - c[d]) <= 2;
+      block += in;
+    }
+  }
+  ASSERT_GT(block, 0u);
+  const double share = static_cast<double>(visited) / static_cast<double>(block);
+  EXPECT_LT(share, 0.75) << "visited " << visited << " of " << block;
+  EXPECT_GT(share, 0.55) << "visited " << visited << " of " << block;
+}
+
 TEST(CellList, LatticeOnCellFacesAndCorners2D) {
   // Spacing = radius/2: many points sit exactly on cell faces and many pairs
   // are at exactly the radius (excluded on both sides, r < radius).

@@ -193,6 +193,17 @@ class CellList {
   // them: for each row of cells its fluid range on_range(b, e, false),
   // then, if `walls` (and the list was built with kinds), its boundary
   // range on_range(b, e, true). Places in the binned order.
+  //
+  // With 3D cells of half the radius, a row of the 5 x 5 x 5 block whose
+  // cells all lie farther than the radius from p is skipped, and so is a
+  // row's end cell that lies that far: no particle there could pass the
+  // distance test, so the neighbours, their order and every sum stay the
+  // same, with 30 % fewer candidates. The gaps are measured in cells from
+  // p's unclamped grid coordinate, each less a margin far above its
+  // rounding (the bound stays on the safe side); an edge cell, which holds
+  // the clamped particles beyond the grid, has no bound outward. (In 2D,
+  // with cells of the radius, no row lies beyond it and too few end cells
+  // do to pay for the test.)
   template <class R>
   DAMSPH_INLINE void for_each_row_range(const Vec<Dim>& p, bool walls, R&& on_range) const {
     std::array<std::int64_t, Dim> ci;
@@ -200,12 +211,14 @@ class CellList {
     const std::int64_t s = split_;
     const std::int64_t x_lo = std::max<std::int64_t>(ci[0] - s, 0);
     const std::int64_t x_hi = std::min<std::int64_t>(ci[0] + s, n_[0] - 1);
-    auto row = [&](std::int64_t row_offset) DAMSPH_INLINE {
-      const auto first = static_cast<std::size_t>(row_offset + x_lo);
-      const auto last = static_cast<std::size_t>(row_offset + x_hi + 1);
+    // Cells a..b of the row that starts at cell row_offset.
+    auto cells = [&](std::int64_t row_offset, std::int64_t a, std::int64_t b) DAMSPH_INLINE {
+      const auto first = static_cast<std::size_t>(row_offset + a);
+      const auto last = static_cast<std::size_t>(row_offset + b + 1);
       on_range(cell_start_[first], cell_start_[last], false);
       if (groups_ == 2 && walls) on_range(cell_start_[first + cells_], cell_start_[last + cells_], true);
     };
+    auto row = [&](std::int64_t row_offset) DAMSPH_INLINE { cells(row_offset, x_lo, x_hi); };
     const std::int64_t y_lo = std::max<std::int64_t>(ci[1] - s, 0);
     const std::int64_t y_hi = std::min<std::int64_t>(ci[1] + s, n_[1] - 1);
     if constexpr (Dim == 2) {
@@ -213,8 +226,35 @@ class CellList {
     } else {
       const std::int64_t z_lo = std::max<std::int64_t>(ci[2] - s, 0);
       const std::int64_t z_hi = std::min<std::int64_t>(ci[2] + s, n_[2] - 1);
+      if (s != 2) {
+        for (std::int64_t cz = z_lo; cz <= z_hi; ++cz)
+          for (std::int64_t cy = y_lo; cy <= y_hi; ++cy) row(cz * stride_[2] + cy * stride_[1]);
+        return;
+      }
+      // The squared gap, in cells, from p to each of the five cells along
+      // each axis (the radius is two cells).
+      std::array<std::array<Real, 5>, 3> g2{};
+      for (int d = 0; d < 3; ++d) {
+        const Real t = (p[d] - lo_[d]) * inv_cell_;
+        for (std::int64_t o = -2; o <= 2; ++o) {
+          const std::int64_t k = ci[d] + o;
+          Real g = 0;
+          if (k > 0) g = std::max(g, static_cast<Real>(k) - t);
+          if (k < n_[d] - 1) g = std::max(g, t - static_cast<Real>(k + 1));
+          g = std::max(Real(0), g - cull_margin);
+          g2[static_cast<std::size_t>(d)][static_cast<std::size_t>(o + 2)] = g * g;
+        }
+      }
       for (std::int64_t cz = z_lo; cz <= z_hi; ++cz)
-        for (std::int64_t cy = y_lo; cy <= y_hi; ++cy) row(cz * stride_[2] + cy * stride_[1]);
+        for (std::int64_t cy = y_lo; cy <= y_hi; ++cy) {
+          const Real taken = g2[2][static_cast<std::size_t>(cz - ci[2] + 2)] + g2[1][static_cast<std::size_t>(cy - ci[1] + 2)];
+          if (taken >= 4) continue;
+          const Real rest = 4 - taken;
+          std::int64_t a = x_lo, b = x_hi;
+          if (a < ci[0] - 1 && g2[0][0] >= rest) ++a;
+          if (b > ci[0] + 1 && g2[0][4] >= rest) --b;
+          cells(cz * stride_[2] + cy * stride_[1], a, b);
+        }
     }
   }
 
@@ -260,6 +300,9 @@ class CellList {
   // Below this many particles one thread sorts faster than a team pays for
   // its barriers.
   static constexpr std::size_t parallel_sort_from = 8192;
+  // for_each_row_range's margin, in cells: some 1e5 times the rounding of
+  // a grid coordinate of 1e4 cells.
+  static constexpr Real cull_margin = 1e-7;
 
   // The counting sort of `cell` on one thread: cell_start[c] as the fill
   // cursor of cell c, then the cursors shifted back to starts (no second
