@@ -247,7 +247,8 @@ class CellList {
       }
       for (std::int64_t cz = z_lo; cz <= z_hi; ++cz)
         for (std::int64_t cy = y_lo; cy <= y_hi; ++cy) {
-          const Real taken = g2[2][static_cast<std::size_t>(cz - ci[2] + 2)] + g2[1][static_cast<std::size_t>(cy - ci[1] + 2)];
+          const Real taken =
+              g2[2][static_cast<std::size_t>(cz - ci[2] + 2)] + g2[1][static_cast<std::size_t>(cy - ci[1] + 2)];
           if (taken >= 4) continue;
           const Real rest = 4 - taken;
           std::int64_t a = x_lo, b = x_hi;

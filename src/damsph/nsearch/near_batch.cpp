@@ -121,8 +121,7 @@ std::uint32_t append_baseline(const Real* const* x, std::uint32_t size, const Ve
 template <int Dim>
 __attribute__((target("avx2"))) std::uint32_t append_avx2(const Real* const* x, std::uint32_t size, const Vec<Dim>& p,
                                                           Real r2max, std::uint32_t skip, std::uint32_t b,
-                                                          std::uint32_t e, const NearHits<Dim>& out,
-                                                          std::uint32_t& n) {
+                                                          std::uint32_t e, const NearHits<Dim>& out, std::uint32_t& n) {
   return append_body<Dim, mask_avx2>(x, size, p, r2max, skip, b, e, out, n);
 }
 
