@@ -12,7 +12,7 @@
 # reorder, health checks; no setup or output) and the whole run's wall time
 # per particle-step; the same per fluid particle-step (a wall particle
 # costs about an eighth of a fluid one, and the walls' share of the
-# particles falls as the spacing shrinks: 3D 29 % at 1e5, 13 % at 2e6); per
+# particles falls as the spacing shrinks: 3D 29 % at 1e5, 12 % at 2e6); per
 # case, the spread max/min of the steps' cost (the goal is flat within 20 %:
 # at most 1.2). CASES (2d, 3d) picks one.
 set -euo pipefail
