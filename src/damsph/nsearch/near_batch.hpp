@@ -82,86 +82,73 @@ concept HasRowRanges = requires(const N& nb, const Vec<Dim>& p, void (*f)(std::u
   nb.radius();
 };
 
-// The row ranges of a query for a list that exposes them (CellList), each
-// tested in blocks by select_near(): on_fluid_block(b0, batch) gets each
-// block of fluid candidates from b0 with its hit mask (the particle itself
-// taken out), on_wall(j, dx, r2) each wall neighbour. Blocks and neighbours
-// come in index order within each range and in the traversal's range order.
-template <int Dim, class Neighbors, class FB, class FW>
-DAMSPH_INLINE inline void for_each_near_block(const Neighbors& nb, const PositionsView<Dim>& x, std::size_t i,
-                                              bool walls, FB&& on_fluid_block, FW&& on_wall) {
+// One particle's query over the binned positions (CellList's order): its
+// place, the position arrays and the squared radius, and the walk of one
+// index range in blocks by select_near(), the particle itself taken out.
+template <int Dim>
+struct NearQuery {
   Vec<Dim> p;
   const Real* xs[Dim];
-  for (int d = 0; d < Dim; ++d) {
-    p[d] = x[d][i];
-    xs[d] = x[d].data();
+  Real r2max;
+  std::uint32_t size, self;
+  SelectNear<Dim> select = near_selector<Dim>();
+
+  template <class Neighbors>
+  NearQuery(const Neighbors& nb, const PositionsView<Dim>& x, std::size_t i)
+      : r2max(nb.radius() * nb.radius()),
+        size(static_cast<std::uint32_t>(x[0].size())),
+        self(static_cast<std::uint32_t>(i)) {
+    for (int d = 0; d < Dim; ++d) {
+      p[d] = x[d][i];
+      xs[d] = x[d].data();
+    }
   }
-  const Real r2max = nb.radius() * nb.radius();
-  const auto size = static_cast<std::uint32_t>(x[0].size());
-  NearBatch<Dim> batch;
-  const SelectNear<Dim> select = near_selector<Dim>();
-  auto blocks = [&](std::uint32_t b, std::uint32_t e, auto&& f) DAMSPH_INLINE {
+  // f(b0, batch) for each block of [b, e), with its hit mask.
+  template <class F>
+  DAMSPH_INLINE void blocks(std::uint32_t b, std::uint32_t e, NearBatch<Dim>& batch, F&& f) const {
     while (b < e) {
       const std::uint32_t b0 = b;
       b = select(xs, size, p, r2max, b, e, batch);
-      if (i >= b0 && i < b) batch.mask &= ~(1u << (i - b0));
+      if (self >= b0 && self < b) batch.mask &= ~(1u << (self - b0));
       f(b0, batch);
     }
-  };
-  nb.for_each_row_range(p, walls, [&](std::uint32_t b, std::uint32_t e, bool wall) DAMSPH_INLINE {
-    if (wall)
-      blocks(b, e, [&](std::uint32_t b0, const NearBatch<Dim>& blk) DAMSPH_INLINE {
-        for (std::uint32_t mask = blk.mask; mask != 0; mask &= mask - 1) {
-          const auto t = static_cast<std::uint32_t>(__builtin_ctz(mask));
-          Vec<Dim> dx;
-          for (int d = 0; d < Dim; ++d) dx[d] = blk.dx[d][t];
-          on_wall(b0 + t, dx, blk.r2[t]);
-        }
-      });
-    else
-      blocks(b, e, on_fluid_block);
-  });
-}
+  }
+  // f(j, dx, r2) for each neighbour in [b, e), in index order.
+  template <class F>
+  DAMSPH_INLINE void each(std::uint32_t b, std::uint32_t e, NearBatch<Dim>& batch, F&& f) const {
+    blocks(b, e, batch, [&](std::uint32_t b0, const NearBatch<Dim>& blk) DAMSPH_INLINE {
+      for (std::uint32_t mask = blk.mask; mask != 0; mask &= mask - 1) {
+        const auto t = static_cast<std::uint32_t>(__builtin_ctz(mask));
+        Vec<Dim> dx;
+        for (int d = 0; d < Dim; ++d) dx[d] = blk.dx[d][t];
+        f(b0 + t, dx, blk.r2[t]);
+      }
+    });
+  }
+};
 
-// for_each_near_block() with the fluid neighbours appended straight into a
-// batch (select_append): before_block() runs before each block of fluid
-// candidates (to evaluate the batch if one more block might not fit), and
-// on_wall(j, dx, r2) gets each wall neighbour. The batch receives the same
-// neighbours in the same order as for_each_near_block's blocks give.
+// The rate pass's walk for a list that exposes its row ranges (CellList):
+// the fluid neighbours appended straight into a batch (select_append),
+// before_block() run before each block of fluid candidates (to evaluate the
+// batch if one more block might not fit), and on_wall(j, dx, r2) for each
+// wall neighbour, after the fluid ones of the rows before it. The batch
+// receives the neighbours, their order and their dx and r2 bits of
+// for_each_neighbor_batched().
 template <int Dim, class Neighbors, class FB, class FW>
 DAMSPH_INLINE inline void for_each_near_appended(const Neighbors& nb, const PositionsView<Dim>& x, std::size_t i,
                                                  const NearHits<Dim>& hits, std::uint32_t& n, FB&& before_block,
                                                  FW&& on_wall) {
-  Vec<Dim> p;
-  const Real* xs[Dim];
-  for (int d = 0; d < Dim; ++d) {
-    p[d] = x[d][i];
-    xs[d] = x[d].data();
-  }
-  const Real r2max = nb.radius() * nb.radius();
-  const auto size = static_cast<std::uint32_t>(x[0].size());
-  const auto self = static_cast<std::uint32_t>(i);
-  NearBatch<Dim> batch;
-  const SelectNear<Dim> select = near_selector<Dim>();
+  const NearQuery<Dim> q(nb, x, i);
   const SelectAppend<Dim> append = append_selector<Dim>();
-  nb.for_each_row_range(p, true, [&](std::uint32_t b, std::uint32_t e, bool wall) DAMSPH_INLINE {
+  NearBatch<Dim> batch;
+  nb.for_each_row_range(q.p, true, [&](std::uint32_t b, std::uint32_t e, bool wall) DAMSPH_INLINE {
     if (wall) {
-      while (b < e) {
-        const std::uint32_t b0 = b;
-        b = select(xs, size, p, r2max, b, e, batch);
-        if (self >= b0 && self < b) batch.mask &= ~(1u << (self - b0));
-        for (std::uint32_t mask = batch.mask; mask != 0; mask &= mask - 1) {
-          const auto t = static_cast<std::uint32_t>(__builtin_ctz(mask));
-          Vec<Dim> dx;
-          for (int d = 0; d < Dim; ++d) dx[d] = batch.dx[d][t];
-          on_wall(b0 + t, dx, batch.r2[t]);
-        }
-      }
-    } else {
-      while (b < e) {
-        before_block();
-        b = append(xs, size, p, r2max, self, b, e, hits, n);
-      }
+      q.each(b, e, batch, on_wall);
+      return;
+    }
+    while (b < e) {
+      before_block();
+      b = append(q.xs, q.size, q.p, q.r2max, q.self, b, e, hits, n);
     }
   });
 }
@@ -175,17 +162,14 @@ DAMSPH_INLINE inline void for_each_neighbor_batched(const Neighbors& nb, const P
                                                     std::span<const std::uint8_t> kind, std::size_t i, bool walls,
                                                     FF&& on_fluid, FW&& on_wall) {
   if constexpr (HasRowRanges<Neighbors, Dim>) {
-    for_each_near_block<Dim>(
-        nb, x, i, walls,
-        [&](std::uint32_t b0, const NearBatch<Dim>& blk) DAMSPH_INLINE {
-          for (std::uint32_t mask = blk.mask; mask != 0; mask &= mask - 1) {
-            const auto t = static_cast<std::uint32_t>(__builtin_ctz(mask));
-            Vec<Dim> dx;
-            for (int d = 0; d < Dim; ++d) dx[d] = blk.dx[d][t];
-            on_fluid(b0 + t, dx, blk.r2[t]);
-          }
-        },
-        on_wall);
+    const NearQuery<Dim> q(nb, x, i);
+    NearBatch<Dim> batch;
+    nb.for_each_row_range(q.p, walls, [&](std::uint32_t b, std::uint32_t e, bool wall) DAMSPH_INLINE {
+      if (wall)
+        q.each(b, e, batch, on_wall);
+      else
+        q.each(b, e, batch, on_fluid);
+    });
   } else {
     for_each_neighbor_by_kind<Dim>(nb, x, kind, i, walls, on_fluid, on_wall);
   }
