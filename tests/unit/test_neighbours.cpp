@@ -81,12 +81,14 @@ TEST(CellList, RandomPoints3D) {
   check<3>(x, Vec<3>{{0, 0, 0}}, Vec<3>{{1, 1, 0.5}}, 0.08);
 }
 
-// 3D cells are half the radius wide, and a query skips the rows and row
-// ends that lie beyond the radius: no neighbour may be lost, points beyond
-// the grid (clamped into its edge cells) and in clumps included, and the
+// 3D cells are half the radius wide, and the rate pass's query skips the
+// rows and row ends that lie beyond the radius (for_each_row_range<true>;
+// that it loses no neighbour, points beyond the grid and in clumps
+// included, is CellListBatched's check against the plain traversal): the
 // ranges it visits hold markedly fewer candidates than the whole 5 x 5 x 5
-// block of cells (about two thirds for evenly spread points).
-TEST(CellList, CulledRowsLoseNoNeighbour3D) {
+// block of cells (about two thirds for evenly spread points), which the
+// plain traversal visits.
+TEST(CellList, RatePassQueryLeavesOutRowsBeyondTheRadius3D) {
   std::mt19937 rng(9);
   std::uniform_real_distribution<Real> u(-0.15, 1.15);
   std::array<std::vector<Real>, 3> x;
@@ -109,14 +111,15 @@ TEST(CellList, CulledRowsLoseNoNeighbour3D) {
     for (std::size_t i = 0; i < perm.size(); ++i) xs[d].push_back(x[d][perm[i]]);
   // Candidates visited against those of the whole block, over the points
   // inside the grid away from its faces (where the block is whole).
-  std::size_t visited = 0, block = 0;
+  std::size_t visited = 0, whole = 0, block = 0;
   const Real w = cl.cell_width();
   for (std::size_t i = 0; i < perm.size(); ++i) {
     const Vec<3> p{{xs[0][i], xs[1][i], xs[2][i]}};
     bool inner = true;
     for (int d = 0; d < 3; ++d) inner = inner && p[d] > lo[d] + 3 * w && p[d] < hi[d] - 3 * w;
     if (!inner || (std::abs(p[0] - 0.5) < 0.2 && std::abs(p[1] - 0.5) < 0.2)) continue;  // not the clump
-    cl.for_each_row_range(p, false, [&](std::uint32_t b, std::uint32_t e, bool) { visited += e - b; });
+    cl.for_each_row_range<true>(p, false, [&](std::uint32_t b, std::uint32_t e, bool) { visited += e - b; });
+    cl.for_each_row_range(p, false, [&](std::uint32_t b, std::uint32_t e, bool) { whole += e - b; });
     std::int64_t c[3];
     for (int d = 0; d < 3; ++d) c[d] = cl.cell_coord(p[d], d);
     // The whole block: 25 rows of 5 cells, counted from the binned cells.
@@ -127,6 +130,7 @@ TEST(CellList, CulledRowsLoseNoNeighbour3D) {
     }
   }
   ASSERT_GT(block, 0u);
+  EXPECT_EQ(whole, block) << "without Cull every row of the block is visited whole";
   const double share = static_cast<double>(visited) / static_cast<double>(block);
   EXPECT_LT(share, 0.75) << "visited " << visited << " of " << block;
   EXPECT_GT(share, 0.55) << "visited " << visited << " of " << block;

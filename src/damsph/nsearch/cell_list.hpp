@@ -194,17 +194,19 @@ class CellList {
   // then, if `walls` (and the list was built with kinds), its boundary
   // range on_range(b, e, true). Places in the binned order.
   //
-  // With 3D cells of half the radius, a row of the 5 x 5 x 5 block whose
-  // cells all lie farther than the radius from p is skipped, and so is a
-  // row's end cell that lies that far: no particle there could pass the
-  // distance test, so the neighbours, their order and every sum stay the
+  // With Cull and 3D cells of half the radius, a row of the 5 x 5 x 5
+  // block whose cells all lie farther than the radius from p is skipped, and
+  // so is a row's end cell that lies that far: no particle there could pass
+  // the distance test, so the neighbours, their order and every sum stay the
   // same, with 30 % fewer candidates. The gaps are measured in cells from
   // p's unclamped grid coordinate, each less a margin far above its
   // rounding (the bound stays on the safe side); an edge cell, which holds
-  // the clamped particles beyond the grid, has no bound outward. (In 2D,
-  // with cells of the radius, no row lies beyond it and too few end cells
-  // do to pay for the test.)
-  template <class R>
+  // the clamped particles beyond the grid, has no bound outward. It pays
+  // where most rows hold candidates (the rate pass's fluid particles); for
+  // a query among few (a dry wall's ghost node, whose rows are mostly
+  // empty) the gaps cost more than they save, and in 2D, with cells of the
+  // radius, no row lies beyond it and too few end cells do.
+  template <bool Cull = false, class R>
   DAMSPH_INLINE void for_each_row_range(const Vec<Dim>& p, bool walls, R&& on_range) const {
     std::array<std::int64_t, Dim> ci;
     for (int d = 0; d < Dim; ++d) ci[d] = cell_coord(p[d], d);
@@ -226,7 +228,7 @@ class CellList {
     } else {
       const std::int64_t z_lo = std::max<std::int64_t>(ci[2] - s, 0);
       const std::int64_t z_hi = std::min<std::int64_t>(ci[2] + s, n_[2] - 1);
-      if (s != 2) {
+      if (!Cull || s != 2) {
         for (std::int64_t cz = z_lo; cz <= z_hi; ++cz)
           for (std::int64_t cy = y_lo; cy <= y_hi; ++cy) row(cz * stride_[2] + cy * stride_[1]);
         return;

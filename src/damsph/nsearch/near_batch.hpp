@@ -131,9 +131,10 @@ struct NearQuery {
 // the fluid neighbours appended straight into a batch (select_append),
 // before_block() run before each block of fluid candidates (to evaluate the
 // batch if one more block might not fit), and on_wall(j, dx, r2) for each
-// wall neighbour, after the fluid ones of the rows before it. The batch
-// receives the neighbours, their order and their dx and r2 bits of
-// for_each_neighbor_batched().
+// wall neighbour, after the fluid ones of the rows before it; the rows and
+// row ends beyond the radius are left out (CellList::for_each_row_range's
+// Cull). The batch receives the neighbours, their order and their dx and r2
+// bits of for_each_neighbor_batched().
 template <int Dim, class Neighbors, class FB, class FW>
 DAMSPH_INLINE inline void for_each_near_appended(const Neighbors& nb, const PositionsView<Dim>& x, std::size_t i,
                                                  const NearHits<Dim>& hits, std::uint32_t& n, FB&& before_block,
@@ -141,7 +142,7 @@ DAMSPH_INLINE inline void for_each_near_appended(const Neighbors& nb, const Posi
   const NearQuery<Dim> q(nb, x, i);
   const SelectAppend<Dim> append = append_selector<Dim>();
   NearBatch<Dim> batch;
-  nb.for_each_row_range(q.p, true, [&](std::uint32_t b, std::uint32_t e, bool wall) DAMSPH_INLINE {
+  nb.template for_each_row_range<true>(q.p, true, [&](std::uint32_t b, std::uint32_t e, bool wall) DAMSPH_INLINE {
     if (wall) {
       q.each(b, e, batch, on_wall);
       return;
