@@ -180,21 +180,13 @@ Target current_target() {
   return t;
 }
 
-template <int Dim>
-SelectNear<Dim> pick_select() {
+// The build of a kernel for the target chosen at start-up.
+template <class F>
+F by_target(F avx512, F avx2, F baseline) {
   switch (current_target()) {
-    case Target::avx512: return &select_avx512<Dim>;
-    case Target::avx2: return &select_avx2<Dim>;
-    default: return &select_baseline<Dim>;
-  }
-}
-
-template <int Dim>
-SelectAppend<Dim> pick_append() {
-  switch (current_target()) {
-    case Target::avx512: return &append_avx512<Dim>;
-    case Target::avx2: return &append_avx2<Dim>;
-    default: return &append_baseline<Dim>;
+    case Target::avx512: return avx512;
+    case Target::avx2: return avx2;
+    default: return baseline;
   }
 }
 
@@ -204,7 +196,7 @@ SimdTarget simd_target() { return current_target(); }
 
 template <int Dim>
 SelectNear<Dim> near_selector() {
-  static const SelectNear<Dim> fn = pick_select<Dim>();
+  static const SelectNear<Dim> fn = by_target(&select_avx512<Dim>, &select_avx2<Dim>, &select_baseline<Dim>);
   return fn;
 }
 
@@ -221,7 +213,7 @@ template std::uint32_t select_near<3>(const Real* const*, std::uint32_t, const V
 
 template <int Dim>
 SelectAppend<Dim> append_selector() {
-  static const SelectAppend<Dim> fn = pick_append<Dim>();
+  static const SelectAppend<Dim> fn = by_target(&append_avx512<Dim>, &append_avx2<Dim>, &append_baseline<Dim>);
   return fn;
 }
 template SelectAppend<2> append_selector<2>();
