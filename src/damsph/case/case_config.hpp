@@ -60,6 +60,10 @@ enum class FillRule { Exact, Nearest };
 // free slip (the wall mirrors the fluid's tangential velocity, so viscosity
 // acts on the approach along the wall's normal only).
 enum class WallSlip { NoSlip, FreeSlip };
+// mDBC walls: how a wall particle's ghost density passes from Shepard's mean
+// to the corrected extrapolation as the fluid covers more of the ghost's
+// kernel, over a ramp of the coverage or at a step (physics/boundary/mdbc.hpp).
+enum class GhostTransition { Smooth, Step };
 enum class IntegratorKind { PredictorCorrector, Symplectic, Verlet, Beeman };
 enum class KernelKind { Wendland, CubicSpline, Quadratic, Gaussian };
 enum class ViscosityKind { Artificial, Laminar, LaminarSps, Riemann };
@@ -76,6 +80,7 @@ const char* name_of(DiffusionKind);
 const char* name_of(BoundaryKind);
 const char* name_of(WallLayout);
 const char* name_of(WallSlip);
+const char* name_of(GhostTransition);
 
 struct ViscosityConfig {
   ViscosityKind model = ViscosityKind::Artificial;
@@ -153,9 +158,10 @@ struct ParticlesConfig {
 
 struct BoundaryConfig {
   BoundaryKind model = BoundaryKind::Dynamic;
-  int layers = 2;                             // dynamic, mdbc: wall layers (default 2 dynamic, 3 mdbc)
-  WallLayout layout = WallLayout::Staggered;  // default staggered (dynamic), cartesian (mdbc)
-  WallSlip slip = WallSlip::NoSlip;           // mdbc: the viscous terms' wall velocity
+  int layers = 2;                                              // dynamic, mdbc: wall layers (default 2 dynamic, 3 mdbc)
+  WallLayout layout = WallLayout::Staggered;                   // default staggered (dynamic), cartesian (mdbc)
+  WallSlip slip = WallSlip::NoSlip;                            // mdbc: the viscous terms' wall velocity
+  GhostTransition ghost_transition = GhostTransition::Smooth;  // mdbc: a ramp or a step in the coverage
   // repulsive: surface particles and the force law (physics/boundary/repulsive.hpp).
   Real spacing_ratio = 0.5;       // surface particle spacing / dx
   Real cutoff_ratio = 1.5;        // y_c / dx

@@ -70,6 +70,7 @@ const char* name_of(BoundaryKind v) {
 }
 const char* name_of(WallLayout v) { return v == WallLayout::Staggered ? "staggered" : "cartesian"; }
 const char* name_of(WallSlip v) { return v == WallSlip::NoSlip ? "no_slip" : "free_slip"; }
+const char* name_of(GhostTransition v) { return v == GhostTransition::Smooth ? "smooth" : "step"; }
 const char* name_of(TensileKind v) {
   switch (v) {
     case TensileKind::None: return "none";
@@ -910,6 +911,8 @@ void read_boundary(Section& top, CaseConfig& c) {
                                     choices({WallLayout::Staggered, WallLayout::Cartesian}));
   b.slip = bs->choice<WallSlip>("slip", WallSlip::NoSlip, choices({WallSlip::NoSlip, WallSlip::FreeSlip}));
   if (b.slip == WallSlip::FreeSlip && !mdbc) bs->fail("slip", "free_slip needs the wall normals of model = \"mdbc\"");
+  b.ghost_transition = bs->choice<GhostTransition>("ghost_transition", GhostTransition::Smooth,
+                                                   choices({GhostTransition::Smooth, GhostTransition::Step}));
   // Repulsive walls (read whatever the model, like every other key).
   b.spacing_ratio = bs->real("spacing_ratio", 0.5, 0.05, 1.0, true);
   b.cutoff_ratio = bs->real("cutoff_ratio", 1.5, 0.25, 2.5, true);
@@ -1395,8 +1398,10 @@ std::string resolved_case_toml(const CaseConfig& c) {
   s += fmt::format("[wet_bed]\ndepth = {}  # m\n\n", c.wet_bed_depth);
   s += fmt::format("[particles]\ndx = {}  # m\nlattice = \"{}\"\nh_over_dx = {}\nfill = \"{}\"\n\n", c.particles.dx,
                    name_of(c.particles.lattice), c.particles.h_over_dx, name_of(c.particles.fill));
-  s += fmt::format("[boundary]\nmodel = \"{}\"\nlayers = {}\nlayout = \"{}\"\nslip = \"{}\"\n",
-                   name_of(c.boundary.model), c.boundary.layers, name_of(c.boundary.layout), name_of(c.boundary.slip));
+  s += fmt::format(
+      "[boundary]\nmodel = \"{}\"\nlayers = {}\nlayout = \"{}\"\nslip = \"{}\"\nghost_transition = \"{}\"\n",
+      name_of(c.boundary.model), c.boundary.layers, name_of(c.boundary.layout), name_of(c.boundary.slip),
+      name_of(c.boundary.ghost_transition));
   s += fmt::format(
       "spacing_ratio = {}\ncutoff_ratio = {}\nstrength = {}\ndepth_coefficient = {}\nimpact_coefficient = {}\n\n",
       c.boundary.spacing_ratio, c.boundary.cutoff_ratio, c.boundary.strength, c.boundary.depth_coefficient,

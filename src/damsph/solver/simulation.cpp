@@ -486,7 +486,7 @@ std::vector<Real> Simulation<Dim>::sensor_pressures() {
         const auto& cells = *sample_cells_;
         if (walls.kind == WallTreatment::Mdbc)
           return sample_sensors<Dim>(cfg_, P, cells, kernel, false, [&](std::size_t j) {
-            return eos_.pressure(mdbc_density<Dim>(P, cells, kernel, walls.mdbc.rho0, X, j, 0.5));
+            return eos_.pressure(mdbc_density<Dim>(P, cells, kernel, walls.mdbc.ghost, X, j, 0.5));
           });
         return sample_sensors<Dim>(cfg_, P, cells, kernel, walls.surface_particles(),
                                    [&](std::size_t j) { return P.p[j]; });
@@ -517,7 +517,7 @@ void Simulation<Dim>::with_wall_state(const std::function<void(std::span<const s
           const PositionsView<Dim> X = P.positions();
 #pragma omp parallel for schedule(dynamic, 256)
           for (std::size_t t = 0; t < targets.size(); ++t)
-            rho[t] = mdbc_density<Dim>(P, cells, kernel, walls.mdbc.rho0, X, targets[t]);
+            rho[t] = mdbc_density<Dim>(P, cells, kernel, walls.mdbc.ghost, X, targets[t]);
         },
         kernel_);
     // Swapped in and out: the stored (step-start) densities come back exactly,

@@ -8,11 +8,23 @@
 // and rho_b = rho_g + (x_b - x_g) . grad rho_g, floored at rho0. Where the
 // fluid covers less than half of the kernel at the ghost (sum V W < 0.5:
 // thin films, the wave front) it falls back to Shepard, rho_g = sum m W /
-// sum V W, and below 0.1 (a dry wall) to rho0. Wall particles then
-// do not integrate continuity. Their velocity is the wall's (no-slip), or for
-// the viscous terms the fluid's mirrored across the wall (free slip).
+// sum V W, and below 0.1 (a dry wall) to rho0. With the smooth transition
+// (the default) Shepard's value passes into the corrected extrapolation over
+// a ramp of the coverage above 0.5 instead of at a step, so that a wall
+// particle's density does not jump when the coverage crosses 0.5: that jump
+// was a one-sample spike of up to p* = 18 at a wall sensor in a dam break,
+// and an impulse on the fluid beside it. The ramp ends at 0.6, below the
+// coverage of a submerged wall with Wendland at h = 1.3 dx (0.62 at a 2D
+// corner or a 3D edge, 0.78 on a face; 0.49 at a 3D corner, Shepard in both
+// rules), so below the water both rules give the same values; in still
+// water only the wall particles at the water line, whose ghosts the free
+// surface cuts, read differently. Wider kernels put corners inside the
+// ramp. Wall particles then do not integrate continuity. Their
+// velocity is the wall's (no-slip), or for the viscous terms the fluid's
+// mirrored across the wall (free slip).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -24,6 +36,26 @@
 
 namespace damsph {
 
+// How the ghost density passes from Shepard's value to the extrapolation.
+struct GhostRule {
+  Real rho0 = 1000;    // the density floor, kg/m^3
+  bool smooth = true;  // a ramp instead of a step at the corrected threshold
+  // Coverage thresholds: rho0 below `dry`, Shepard above, the extrapolation
+  // above `corrected`; with `smooth` the extrapolation's weight rises from 0
+  // to 1 over the `ramp` above `corrected`. (A ramp at `dry` too, rho0 to
+  // Shepard, made the still 2D tank with fixed-scaling shifting of the
+  // regression tests move at 0.033 m/s, beyond its 0.028 m/s bound; at CFL
+  // 0.19 instead of 0.2 the step reads 0.031 m/s there, so the bound is
+  // tight for both.)
+  static constexpr Real dry = 0.1, corrected = 0.5, ramp = 0.1;
+};
+
+// 0 at s <= 0, 1 at s >= 1, smooth (C1) between.
+inline Real smooth_ramp(Real s) {
+  s = std::clamp(s, Real(0), Real(1));
+  return s * s * (3 - 2 * s);
+}
+
 // Wall particle b's density from its ghost node (the formula above), at
 // x_g - reach g_b: reach 1 is the particle itself (the pair loop's value),
 // 1/2 the wall face between a first-layer particle and its ghost (the
@@ -31,8 +63,9 @@ namespace damsph {
 // stored density from the step's start, so between steps only this
 // evaluation gives the ghost value the pair loop used.
 template <int Dim, class Kernel, class Neighbors>
-Real mdbc_density(const Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel, Real rho0,
+Real mdbc_density(const Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel, const GhostRule& rule,
                   const PositionsView<Dim>& X, std::size_t b, Real reach = 1) {
+  const Real rho0 = rule.rho0;
   const std::span<const std::uint8_t> kind(P.kind);
   const Real m = P.mass;
   constexpr int N = Dim + 1;
@@ -59,26 +92,37 @@ Real mdbc_density(const Particles<Dim>& P, const Neighbors& nb, const Kernel& ke
   for_each_near_by_kind<Dim>(nb, X, kind, xg, no_skip, false, fluid_node, [](std::size_t, const Vec<Dim>&, Real) {});
   // A[0][0] = sum V W is the kernel's fluid coverage at the ghost (1 when
   // full): the gradient is trusted only where at least half is covered.
-  Real rho = rho0;
+  const Real cov = A[0][0];
   std::array<Real, N> sol{};
-  if (A[0][0] > 0.5 && solve_small<N>(A, rhs, sol, 1e-3)) {
-    rho = sol[0];
-    for (int d = 0; d < Dim; ++d) rho -= reach * g[d] * sol[d + 1];  // x_b - x_g = -g
-  } else if (A[0][0] > 0.1) {
-    rho = rhs[0] / A[0][0];
+  auto corrected = [&] {
+    Real r = sol[0];
+    for (int d = 0; d < Dim; ++d) r -= reach * g[d] * sol[d + 1];  // x_b - x_g = -g
+    return r;
+  };
+  // The extrapolation's weight: 0 up to the threshold, 1 above it (step) or
+  // past the ramp (smooth); outside the ramp the values are the step's, bit
+  // for bit.
+  const Real trust = !(cov > GhostRule::corrected) ? Real(0)
+                     : rule.smooth                 ? smooth_ramp((cov - GhostRule::corrected) / GhostRule::ramp)
+                                                   : Real(1);
+  Real rho = rho0;
+  if (trust > 0 && solve_small<N>(A, rhs, sol, 1e-3)) {
+    rho = trust < 1 ? rhs[0] / cov + trust * (corrected() - rhs[0] / cov) : corrected();
+  } else if (cov > GhostRule::dry) {
+    rho = rhs[0] / cov;
   }
   return std::max(rho, rho0);
 }
 
 template <int Dim, class Kernel, class Neighbors>
-void mdbc_update(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel, Real rho0) {
+void mdbc_update(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel, const GhostRule& rule) {
   require_kinds(nb);
   const std::size_t n = P.size();
   const PositionsView<Dim> X = P.positions();
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t b = 0; b < n; ++b) {
     if (P.is_fluid(b)) continue;
-    P.rho[b] = mdbc_density<Dim>(P, nb, kernel, rho0, X, b);
+    P.rho[b] = mdbc_density<Dim>(P, nb, kernel, rule, X, b);
   }
 }
 
@@ -86,7 +130,7 @@ void mdbc_update(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel, R
 // evaluation, and the dynamic boundary's fluid-wall pair and reaction.
 struct MdbcWall {
   static constexpr bool wall_continuity = false;
-  Real rho0 = 1000;        // the density floor, kg/m^3
+  GhostRule ghost;         // the density floor and the coverage transition
   bool free_slip = false;  // viscosity sees the mirrored velocity (physics/pair.hpp)
 
   template <int Dim>
@@ -99,7 +143,7 @@ struct MdbcWall {
   }
   template <int Dim, class Kernel, class Neighbors>
   void prepare(Particles<Dim>& P, const Neighbors& nb, const Kernel& kernel) const {
-    mdbc_update<Dim>(P, nb, kernel, rho0);
+    mdbc_update<Dim>(P, nb, kernel, ghost);
   }
 };
 

@@ -39,7 +39,8 @@ struct WallModel {
       case BoundaryKind::Repulsive: w.kind = WallTreatment::Repulsive; break;
       case BoundaryKind::Dynamic: w.kind = WallTreatment::Dynamic; break;
     }
-    w.mdbc.rho0 = c.physics.rho0;
+    w.mdbc.ghost.rho0 = c.physics.rho0;
+    w.mdbc.ghost.smooth = c.boundary.ghost_transition == GhostTransition::Smooth;
     w.mdbc.free_slip = c.boundary.slip == WallSlip::FreeSlip;
     const auto& b = c.boundary;
     auto& rep = w.repulsive;
