@@ -31,7 +31,7 @@ CASE = os.path.join(TOOLS, "..", "cases", "2d", "lobovsky_2014.toml")
 END = 0.8  # s: t* = 4.6, past the first impact and the plateau at t* = 4
 VARIANTS = {
     "baseline": [],
-    "step": ["boundary.ghost_transition=step"],  # the mDBC ghost density at coverage steps, not ramps
+    "smooth": ["boundary.ghost_transition=smooth"],  # the mDBC ghost density over a ramp of the coverage
     "riemann": ["physics.viscosity.model=riemann", "physics.viscosity.alpha=0"],
     "riemann_av": ["physics.viscosity.model=riemann"],  # with the case's alpha = 0.02 beside it
     "dynamic": ["boundary.model=dynamic"],

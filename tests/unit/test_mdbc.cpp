@@ -51,7 +51,7 @@ TEST(Mdbc, WallDensityFollowsTheHydrostaticField) {
 
 // The water lifted off the floor in steps of dx/200, from full contact to
 // dry: the floor's first-layer wall density against the lift. With the
-// smooth transition it passes from the extrapolation to Shepard's value
+// smooth transition (an option) it passes from the extrapolation to Shepard's value
 // without a jump; with the step it jumps where the coverage crosses 0.5. In
 // full contact both give the same bits. (Both jump to rho0 where the
 // coverage falls below 0.1; that jump is left out.)

@@ -158,10 +158,10 @@ struct ParticlesConfig {
 
 struct BoundaryConfig {
   BoundaryKind model = BoundaryKind::Dynamic;
-  int layers = 2;                                              // dynamic, mdbc: wall layers (default 2 dynamic, 3 mdbc)
-  WallLayout layout = WallLayout::Staggered;                   // default staggered (dynamic), cartesian (mdbc)
-  WallSlip slip = WallSlip::NoSlip;                            // mdbc: the viscous terms' wall velocity
-  GhostTransition ghost_transition = GhostTransition::Smooth;  // mdbc: a ramp or a step in the coverage
+  int layers = 2;                                            // dynamic, mdbc: wall layers (default 2 dynamic, 3 mdbc)
+  WallLayout layout = WallLayout::Staggered;                 // default staggered (dynamic), cartesian (mdbc)
+  WallSlip slip = WallSlip::NoSlip;                          // mdbc: the viscous terms' wall velocity
+  GhostTransition ghost_transition = GhostTransition::Step;  // mdbc: a ramp or a step in the coverage
   // repulsive: surface particles and the force law (physics/boundary/repulsive.hpp).
   Real spacing_ratio = 0.5;       // surface particle spacing / dx
   Real cutoff_ratio = 1.5;        // y_c / dx

@@ -911,7 +911,7 @@ void read_boundary(Section& top, CaseConfig& c) {
                                     choices({WallLayout::Staggered, WallLayout::Cartesian}));
   b.slip = bs->choice<WallSlip>("slip", WallSlip::NoSlip, choices({WallSlip::NoSlip, WallSlip::FreeSlip}));
   if (b.slip == WallSlip::FreeSlip && !mdbc) bs->fail("slip", "free_slip needs the wall normals of model = \"mdbc\"");
-  b.ghost_transition = bs->choice<GhostTransition>("ghost_transition", GhostTransition::Smooth,
+  b.ghost_transition = bs->choice<GhostTransition>("ghost_transition", GhostTransition::Step,
                                                    choices({GhostTransition::Smooth, GhostTransition::Step}));
   // Repulsive walls (read whatever the model, like every other key).
   b.spacing_ratio = bs->real("spacing_ratio", 0.5, 0.05, 1.0, true);

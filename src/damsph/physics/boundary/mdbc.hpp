@@ -9,7 +9,7 @@
 // fluid covers less than half of the kernel at the ghost (sum V W < 0.5:
 // thin films, the wave front) it falls back to Shepard, rho_g = sum m W /
 // sum V W, and below 0.1 (a dry wall) to rho0. With the smooth transition
-// (the default) Shepard's value passes into the corrected extrapolation over
+// (an option) Shepard's value passes into the corrected extrapolation over
 // a ramp of the coverage above 0.5 instead of at a step, so that a wall
 // particle's density does not jump when the coverage crosses 0.5: that jump
 // was a one-sample spike of up to p* = 18 at a wall sensor in a dam break,
@@ -19,7 +19,9 @@
 // rules), so below the water both rules give the same values; in still
 // water only the wall particles at the water line, whose ghosts the free
 // surface cuts, read differently. Wider kernels put corners inside the
-// ramp. Wall particles then do not integrate continuity. Their
+// ramp. It is not the default: in the same dam break it doubled the raw
+// peak at the sensor 3 mm above the floor at four of five spacings
+// (docs/impact-loads.md, "The mDBC coverage step"). Wall particles then do not integrate continuity. Their
 // velocity is the wall's (no-slip), or for the viscous terms the fluid's
 // mirrored across the wall (free slip).
 #pragma once
@@ -38,8 +40,8 @@ namespace damsph {
 
 // How the ghost density passes from Shepard's value to the extrapolation.
 struct GhostRule {
-  Real rho0 = 1000;    // the density floor, kg/m^3
-  bool smooth = true;  // a ramp instead of a step at the corrected threshold
+  Real rho0 = 1000;     // the density floor, kg/m^3
+  bool smooth = false;  // a ramp instead of a step at the corrected threshold
   // Coverage thresholds: rho0 below `dry`, Shepard above, the extrapolation
   // above `corrected`; with `smooth` the extrapolation's weight rises from 0
   // to 1 over the `ramp` above `corrected`. (A ramp at `dry` too, rho0 to
