@@ -9,21 +9,18 @@
 // fluid covers less than half of the kernel at the ghost (sum V W < 0.5:
 // thin films, the wave front) it falls back to Shepard, rho_g = sum m W /
 // sum V W, and below 0.1 (a dry wall) to rho0. With the smooth transition
-// (an option) Shepard's value passes into the corrected extrapolation over
-// a ramp of the coverage above 0.5 instead of at a step, so that a wall
-// particle's density does not jump when the coverage crosses 0.5: that jump
-// was a one-sample spike of up to p* = 18 at a wall sensor in a dam break,
-// and an impulse on the fluid beside it. The ramp ends at 0.6, below the
-// coverage of a submerged wall with Wendland at h = 1.3 dx (0.62 at a 2D
-// corner or a 3D edge, 0.78 on a face; 0.49 at a 3D corner, Shepard in both
-// rules), so below the water both rules give the same values; in still
-// water only the wall particles at the water line, whose ghosts the free
-// surface cuts, read differently. Wider kernels put corners inside the
-// ramp. It is not the default: in the same dam break it doubled the raw
-// peak at the sensor 3 mm above the floor at four of five spacings
-// (docs/impact-loads.md, "The mDBC coverage step"). Wall particles then do not integrate continuity. Their
-// velocity is the wall's (no-slip), or for the viscous terms the fluid's
-// mirrored across the wall (free slip).
+// (an option) Shepard's value passes into the extrapolation over a ramp of
+// the coverage above 0.5 instead of at a step, so that a wall particle's
+// density does not jump when the coverage crosses 0.5 (a one-sample spike
+// of up to p* = 18 at a wall sensor in a dam break). The ramp ends at 0.6,
+// below the coverage of a submerged wall with Wendland at h = 1.3 dx (0.62
+// at a 2D corner or a 3D edge, 0.78 on a face; 0.49 at a 3D corner, Shepard
+// in both rules); in still water only the wall particles at the water line
+// read differently. It is not the default: in the same dam break it doubled
+// the raw peak at the sensor 3 mm above the floor at four of five spacings
+// (docs/impact-loads.md, "The mDBC coverage step"). Wall particles do not
+// integrate continuity. Their velocity is the wall's (no-slip), or for the
+// viscous terms the fluid's mirrored across the wall (free slip).
 #pragma once
 
 #include <algorithm>
@@ -44,11 +41,8 @@ struct GhostRule {
   bool smooth = false;  // a ramp instead of a step at the corrected threshold
   // Coverage thresholds: rho0 below `dry`, Shepard above, the extrapolation
   // above `corrected`; with `smooth` the extrapolation's weight rises from 0
-  // to 1 over the `ramp` above `corrected`. (A ramp at `dry` too, rho0 to
-  // Shepard, made the still 2D tank with fixed-scaling shifting of the
-  // regression tests move at 0.033 m/s, beyond its 0.028 m/s bound; at CFL
-  // 0.19 instead of 0.2 the step reads 0.031 m/s there, so the bound is
-  // tight for both.)
+  // to 1 over the `ramp` above `corrected`. (Why `dry` has no ramp:
+  // docs/case-file.md, "Modified dynamic boundary".)
   static constexpr Real dry = 0.1, corrected = 0.5, ramp = 0.1;
 };
 
@@ -107,12 +101,8 @@ Real mdbc_density(const Particles<Dim>& P, const Neighbors& nb, const Kernel& ke
   const Real trust = !(cov > GhostRule::corrected) ? Real(0)
                      : rule.smooth                 ? smooth_ramp((cov - GhostRule::corrected) / GhostRule::ramp)
                                                    : Real(1);
-  Real rho = rho0;
-  if (trust > 0 && solve_small<N>(A, rhs, sol, 1e-3)) {
-    rho = trust < 1 ? rhs[0] / cov + trust * (corrected() - rhs[0] / cov) : corrected();
-  } else if (cov > GhostRule::dry) {
-    rho = rhs[0] / cov;
-  }
+  Real rho = cov > GhostRule::dry ? rhs[0] / cov : rho0;  // Shepard, or a dry wall
+  if (trust > 0 && solve_small<N>(A, rhs, sol, 1e-3)) rho = trust < 1 ? rho + trust * (corrected() - rho) : corrected();
   return std::max(rho, rho0);
 }
 
